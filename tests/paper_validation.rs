@@ -17,7 +17,7 @@ use std::collections::HashMap;
 #[ignore]
 fn paper_drop_test_homogeneous_and_ten_heterogeneous_specimens() {
     let file = repo_file("ensembles/paper.toml");
-    let ens = sphmc::config::Ensemble::load(&file).unwrap();
+    let ens = sphmc::ensemble::config::Ensemble::load(&file).unwrap();
     let dx = ens.geometry.dx;
     let dir = tempdir();
     let out = dir.path().join("paper");
@@ -33,21 +33,34 @@ fn paper_drop_test_homogeneous_and_ten_heterogeneous_specimens() {
     let (rows, _) = sphmc::tables::read_specimens(&out.join("specimens.parquet")).unwrap();
     assert_eq!(rows.len(), 11);
     for r in &rows {
-        assert_eq!(r.status, "ok", "seed {}: {}", r.seed, r.message);
+        assert_eq!(
+            r.status,
+            sphmc::tables::Status::Ok,
+            "seed {}: {}",
+            r.seed,
+            r.message
+        );
         // Done-when 3: energy balance within 5 %, wall impulse = momentum change within 1 %.
         assert!(
-            r.energy_balance_error.unwrap().abs() < 0.05,
+            r.metrics.real("energy_balance_error").unwrap().abs() < 0.05,
             "seed {}",
             r.seed
         );
-        assert!(r.impulse_balance_error.unwrap() < 0.01, "seed {}", r.seed);
+        assert!(
+            r.metrics.real("impulse_balance_error").unwrap() < 0.01,
+            "seed {}",
+            r.seed
+        );
     }
-    let hom = rows.iter().find(|r| r.variant == "homogeneous").unwrap();
+    let hom = rows
+        .iter()
+        .find(|r| r.variant == sphmc::tables::Variant::Homogeneous)
+        .unwrap();
     let het: Vec<_> = rows
         .iter()
-        .filter(|r| r.variant == "heterogeneous")
+        .filter(|r| r.variant == sphmc::tables::Variant::Heterogeneous)
         .collect();
-    let het_mean = |f: &dyn Fn(&sphmc::results::SpecimenRow) -> f64| {
+    let het_mean = |f: &dyn Fn(&sphmc::tables::SpecimenRow) -> f64| {
         het.iter().map(|r| f(r)).sum::<f64>() / het.len() as f64
     };
     println!(
@@ -57,24 +70,27 @@ fn paper_drop_test_homogeneous_and_ten_heterogeneous_specimens() {
         println!(
             "{:4}  {:6}  {:6}  {:>17}  {:13.2}  {:.2}, {:+.2}",
             r.seed,
-            r.crack_count.unwrap(),
-            r.failed,
-            r.failure_time_s
+            r.crack_count().unwrap(),
+            r.failed(),
+            r.failure_time_s()
                 .map_or("—".into(), |t| format!("{:.3}", t * 1e3)),
-            r.crushed_volume_m3.unwrap() * 1e6,
-            r.largest_crack_extent_fraction.unwrap(),
-            r.largest_crack_mean_x_m.unwrap_or(f64::NAN) * 1e3
+            r.metrics.real("crushed_volume_m3").unwrap() * 1e6,
+            r.metrics.real("largest_crack_extent_fraction").unwrap(),
+            r.metrics.real("largest_crack_mean_x_m").unwrap_or(f64::NAN) * 1e3
         );
     }
 
     // Done-when 1: the homogeneous specimen crushes at the contact and has one crack, through
     // the centre along the impact direction (mean horizontal position within 2 dx of the
     // axis), and mirror-symmetric.
-    assert!(hom.crushed_particles.unwrap() > 0, "no crushed zone");
-    assert_eq!(hom.crack_count, Some(1));
-    assert!(hom.largest_crack_mean_x_m.unwrap().abs() < 2.0 * dx);
     assert!(
-        hom.largest_crack_extent_fraction.unwrap() > 0.5,
+        hom.metrics.count("crushed_particles").unwrap() > 0,
+        "no crushed zone"
+    );
+    assert_eq!(hom.crack_count(), Some(1));
+    assert!(hom.metrics.real("largest_crack_mean_x_m").unwrap().abs() < 2.0 * dx);
+    assert!(
+        hom.metrics.real("largest_crack_extent_fraction").unwrap() > 0.5,
         "the crack must reach through the centre"
     );
     let (fields, _) =
@@ -109,18 +125,18 @@ fn paper_drop_test_homogeneous_and_ten_heterogeneous_specimens() {
 
     // Done-when 2: on average more cracks than the homogeneous specimen, several specimens with
     // more than one crack at once.
-    let mean = het_mean(&|r| r.crack_count.unwrap() as f64);
-    let several = het.iter().filter(|r| r.crack_count.unwrap() > 1).count();
+    let mean = het_mean(&|r| r.crack_count().unwrap() as f64);
+    let several = het.iter().filter(|r| r.crack_count().unwrap() > 1).count();
     println!(
         "heterogeneous: mean crack count {mean:.2} against {}; {several} of 10 with more than one crack",
-        hom.crack_count.unwrap()
+        hom.crack_count().unwrap()
     );
-    assert!(mean > hom.crack_count.unwrap() as f64);
+    assert!(mean > hom.crack_count().unwrap() as f64);
     assert!(several >= 2);
     // And they are more prone to failure: more crushing, and through cracks where the
     // homogeneous specimen has none.
-    let crushed = het_mean(&|r| r.crushed_volume_m3.unwrap());
-    assert!(crushed > hom.crushed_volume_m3.unwrap());
-    assert!(!hom.failed);
-    assert!(het.iter().filter(|r| r.failed).count() > het.len() / 2);
+    let crushed = het_mean(&|r| r.metrics.real("crushed_volume_m3").unwrap());
+    assert!(crushed > hom.metrics.real("crushed_volume_m3").unwrap());
+    assert!(!hom.failed());
+    assert!(het.iter().filter(|r| r.failed()).count() > het.len() / 2);
 }

@@ -13,8 +13,8 @@ use std::path::Path;
 use common::*;
 use folders::*;
 use serde_json::Value;
-use sphmc::analysis::metrics::{CONVERGENCE_PLOTS, METRICS};
-use sphmc::results::VARIANT_HETEROGENEOUS;
+use sphmc::tables::Variant;
+use sphmc::tables::metrics::CONVERGENCE_PLOTS;
 use sphmc::tables::read_specimens;
 
 fn report(args: &[&str]) -> String {
@@ -82,7 +82,8 @@ fn report_of_the_quick_ensemble() {
             .iter()
             .map(|c| format!("convergence_{c}.png")),
     );
-    expected.extend(METRICS.iter().map(|m| format!("metric_{}.png", m.column)));
+    expected
+        .extend(sphmc::tables::metrics::summarised().map(|m| format!("metric_{}.png", m.column)));
     let linked = linked_images(&md);
     for f in &expected {
         assert!(linked.contains(f), "report.md does not show {f}");
@@ -108,7 +109,7 @@ fn report_of_the_quick_ensemble() {
     let (rows, meta) = read_specimens(&dir.join("specimens.parquet")).unwrap();
     assert!(md.contains(&format!("| n = {QUICK_COUNT} |")), "{md}");
     assert!(md.contains(&meta.ensemble_sha256));
-    let ens = sphmc::config::Ensemble::load(&repo_file("ensembles/quick.toml")).unwrap();
+    let ens = sphmc::ensemble::config::Ensemble::load(&repo_file("ensembles/quick.toml")).unwrap();
     assert!(md.contains(&ens.physics_hash()), "physics hash");
     let file_hash =
         sphmc::tables::sha256_hex(&std::fs::read(repo_file("ensembles/quick.toml")).unwrap());
@@ -155,7 +156,7 @@ fn report_of_the_quick_ensemble() {
     assert!(c.contains(verb), "expected {verb:?} in {c}");
     let failures = rows
         .iter()
-        .filter(|r| r.variant == VARIANT_HETEROGENEOUS && r.failed)
+        .filter(|r| r.variant == Variant::Heterogeneous && r.failed())
         .count();
     assert!(c.contains(&format!("({failures} of {QUICK_COUNT})")), "{c}");
     assert!(c.contains("Wilson") && c.contains("Clopper–Pearson"), "{c}");
@@ -169,9 +170,11 @@ fn missing_fields_and_pictures_become_notes() {
     let other = derive(quick_folder(), "other", |rows| {
         for r in rows
             .iter_mut()
-            .filter(|r| r.variant == VARIANT_HETEROGENEOUS)
+            .filter(|r| r.variant == Variant::Heterogeneous)
         {
-            r.crack_count = r.crack_count.map(|c| c + 1);
+            let more = r.crack_count().map(|c| c + 1);
+            r.metrics
+                .set("crack_count", sphmc::tables::metrics::Value::Count(more));
         }
     });
     let printed = report(&[bare.to_str().unwrap(), "--compare", other.to_str().unwrap()]);
@@ -202,7 +205,7 @@ fn missing_fields_and_pictures_become_notes() {
 #[test]
 fn a_folder_without_usable_specimens_is_an_error() {
     let none = derive(quick_folder(), "none", |rows| {
-        rows.retain(|r| r.variant != VARIANT_HETEROGENEOUS)
+        rows.retain(|r| r.variant != Variant::Heterogeneous)
     });
     let o = sphmc(&["report", none.to_str().unwrap()]);
     assert_one_line_error(&o, "no heterogeneous specimen with status \"ok\"");

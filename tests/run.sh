@@ -5,8 +5,9 @@
 # Some tests check sphmc's files with independent readers (pyarrow, DuckDB, pandas, polars for
 # the Parquet tables; meshio for the VTK snapshots) and run a real single-node Slurm. This
 # script installs the Python readers into .venv (once), installs Slurm from Debian's packages
-# when it runs as root and Slurm is missing, and then runs `cargo test --workspace`. Without
-# root and without Slurm, the Slurm test is skipped (and says so).
+# when it runs as root and Slurm is missing, checks formatting (`cargo fmt --check`) and lints
+# (`cargo clippy --workspace --all-targets -- -D warnings`), and then runs `cargo test
+# --workspace`. Without root and without Slurm, the Slurm test is skipped (and says so).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,5 +30,14 @@ if ! command -v slurmctld >/dev/null 2>&1; then
     export SPHMC_SKIP_SLURM_TESTS=1
   fi
 fi
+
+# Style and lints first: a warning fails the suite as a failing test would.
+for component in rustfmt clippy; do
+  if ! cargo "${component/rustfmt/fmt}" --version >/dev/null 2>&1 && command -v rustup >/dev/null 2>&1; then
+    rustup component add "$component" >/dev/null
+  fi
+done
+cargo fmt --all --check
+cargo clippy --workspace --all-targets --quiet -- -D warnings
 
 exec cargo test --workspace "$@"

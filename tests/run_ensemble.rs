@@ -20,6 +20,7 @@ mod run_support;
 use common::{assert_one_line_error, sphmc, stderr, stdout, tempdir};
 use run_support::*;
 use serde_json::Value;
+use sphmc::tables::{Status, Variant};
 use std::path::Path;
 use std::sync::Mutex;
 use std::time::Instant;
@@ -42,7 +43,7 @@ fn expected_json(dir: &Path, out: &Path) -> std::path::PathBuf {
         .map(|r| {
             serde_json::json!({
                 "seed": r.seed, "variant": r.variant, "status": r.status,
-                "crack_count": r.crack_count, "crushed_volume_m3": r.crushed_volume_m3,
+                "crack_count": r.crack_count(), "crushed_volume_m3": r.metrics.real("crushed_volume_m3"),
                 "mass_digest": r.mass_digest,
                 "samples": series.iter().filter(|s| s.seed == r.seed).count(),
             })
@@ -78,14 +79,17 @@ fn run_tables_readers_reproduction_jobs_and_overhead() {
     println!("{}", stdout(&o));
     let (rows, series) = read_tables(&out2);
     assert_eq!(rows.len(), 9, "8 specimens and the baseline");
-    assert_eq!((rows[0].variant.as_str(), rows[0].seed), ("homogeneous", 0));
+    assert_eq!((rows[0].variant, rows[0].seed), (Variant::Homogeneous, 0));
     assert_eq!(
         rows[1..].iter().map(|r| r.seed).collect::<Vec<_>>(),
         (1..=8).collect::<Vec<i64>>()
     );
-    assert!(rows[1..].iter().all(|r| r.variant == "heterogeneous"));
+    assert!(
+        rows[1..]
+            .iter()
+            .all(|r| r.variant == Variant::Heterogeneous)
+    );
     for r in &rows {
-        assert!(sphmc::tables::STATUSES.contains(&r.status.as_str()));
         assert_eq!(r.n_particles, 1264, "seed {}", r.seed);
         let stem = format!("{}_{}", r.variant, r.seed);
         for f in [
@@ -100,7 +104,7 @@ fn run_tables_readers_reproduction_jobs_and_overhead() {
         assert_eq!(fields.len(), 1264);
     }
     // 0.3 ms sampled every 10 µs: 31 samples per specimen that ran to the end.
-    for r in rows.iter().filter(|r| r.status == "ok") {
+    for r in rows.iter().filter(|r| r.status == Status::Ok) {
         assert_eq!(series.iter().filter(|s| s.seed == r.seed).count(), 31);
     }
     let sum: f64 = rows.iter().map(|r| r.wall_seconds).sum();
@@ -367,7 +371,7 @@ fn unstable_specimens_are_rows_and_only_retry_failed_reruns_them() {
     let (rows, _) = read_tables(&out);
     assert_eq!(rows.len(), 4);
     for r in &rows {
-        assert_eq!(r.status, "unstable", "seed {}", r.seed);
+        assert_eq!(r.status, Status::Unstable, "seed {}", r.seed);
         assert!(
             r.message.contains("exceeded solver.max_steps = 5"),
             "{}",
@@ -443,7 +447,7 @@ fn until_adds_batches_reproducibly_and_stops_at_the_cap() {
         );
         let ke: Vec<f64> = rows[1..]
             .iter()
-            .map(|r| r.kinetic_energy_j.unwrap())
+            .map(|r| r.metrics.real("kinetic_energy_j").unwrap())
             .collect();
         let rule_at =
             |k: usize| k >= 10 && sphmc::stats::convergence::half_width_below(&ke[..k], rel);

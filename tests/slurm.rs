@@ -4,7 +4,7 @@
 //! install -y --no-install-recommends slurmctld slurmd slurm-client`; the test installs
 //! nothing), configured under a temporary folder (AuthType=auth/none, CredType=cred/none, no
 //! cgroups, no accounting, every path and both ports private to this test, `SLURM_CONF`),
-//! as root, without systemd (recipe: shared/docs/ensembles-and-ecosystem.md §3.2). The
+//! as root, without systemd (recipe: docs/slurm.md §2). The
 //! daemons are stopped by the pids in their pid files when the test ends, failed or not (a
 //! guard's Drop).
 //!

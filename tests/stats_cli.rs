@@ -18,9 +18,9 @@ use std::process::Command;
 use common::*;
 use folders::*;
 use serde_json::{Value, json};
-use sphmc::analysis::metrics::METRICS;
+
 use sphmc::analysis::rows::SummaryRow;
-use sphmc::results::{STATUS_UNSTABLE, VARIANT_HETEROGENEOUS, VARIANT_HOMOGENEOUS};
+use sphmc::tables::{Status, Variant};
 use sphmc::tables::{km_schema, read_km, read_summary, summary_schema};
 
 fn stats(args: &[&str]) -> String {
@@ -58,25 +58,27 @@ fn summary_tables_of_the_quick_ensemble() {
     let d = dir.to_str().unwrap();
     let out = stats(&[d]);
     let (rows, meta) = read_summary(&dir.join("summary.parquet")).unwrap();
-    assert_eq!(rows.len(), METRICS.len());
+    assert_eq!(rows.len(), sphmc::tables::metrics::summarised().count());
     assert_eq!(
         rows.iter().map(|r| r.metric.as_str()).collect::<Vec<_>>(),
-        METRICS.iter().map(|m| m.column).collect::<Vec<_>>()
+        sphmc::tables::metrics::summarised()
+            .map(|m| m.column)
+            .collect::<Vec<_>>()
     );
 
     // The crack count against numbers computed here from the specimens table.
     let spec = specimens(&dir);
     let het: Vec<f64> = spec
         .iter()
-        .filter(|r| r.variant == VARIANT_HETEROGENEOUS && r.status == "ok")
-        .map(|r| r.crack_count.unwrap() as f64)
+        .filter(|r| r.variant == Variant::Heterogeneous && r.status == Status::Ok)
+        .map(|r| r.crack_count().unwrap() as f64)
         .collect();
     assert_eq!(het.len(), QUICK_COUNT);
     let base = spec
         .iter()
-        .find(|r| r.variant == VARIANT_HOMOGENEOUS)
+        .find(|r| r.variant == Variant::Homogeneous)
         .unwrap()
-        .crack_count
+        .crack_count()
         .unwrap() as f64;
     let n = het.len() as f64;
     let mean = het.iter().sum::<f64>() / n;
@@ -107,7 +109,7 @@ fn summary_tables_of_the_quick_ensemble() {
     let failure: Value = serde_json::from_str(&meta.extra["sphmc.summary.failure"]).unwrap();
     let failures = spec
         .iter()
-        .filter(|r| r.variant == VARIANT_HETEROGENEOUS && r.failed)
+        .filter(|r| r.variant == Variant::Heterogeneous && r.failed())
         .count();
     assert_eq!(failure["n"], QUICK_COUNT);
     assert_eq!(failure["failures"], failures);
@@ -172,7 +174,7 @@ fn readers(dir: &Path, compare: bool) {
     let expected = json!({
         "summary_columns": columns(&summary_schema()),
         "km_columns": columns(&km_schema()),
-        "metrics": METRICS.iter().map(|m| m.column).collect::<Vec<_>>(),
+        "metrics": sphmc::tables::metrics::summarised().map(|m| m.column).collect::<Vec<_>>(),
         "compare": compare,
     });
     std::fs::write(dir.join("expected.json"), expected.to_string()).unwrap();
@@ -222,7 +224,7 @@ fn terminal_output_fits_100_columns() {
     ] {
         assert!(out.contains(needle), "no {needle:?} in\n{out}");
     }
-    for m in METRICS {
+    for m in sphmc::tables::metrics::summarised() {
         assert!(
             out.lines().any(|l| l.starts_with(m.label)),
             "no row for {}:\n{out}",
@@ -239,10 +241,18 @@ fn compare_two_ensembles() {
     let b = derive(quick_folder(), "compare_b", |rows| {
         for r in rows
             .iter_mut()
-            .filter(|r| r.variant == VARIANT_HETEROGENEOUS)
+            .filter(|r| r.variant == Variant::Heterogeneous)
         {
-            r.crack_count = r.crack_count.map(|c| c + 3);
-            r.peak_wall_force_n = r.peak_wall_force_n.map(|f| 1.5 * f);
+            r.metrics.set(
+                "crack_count",
+                sphmc::tables::metrics::Value::Count(r.crack_count().map(|c| c + 3)),
+            );
+            r.metrics.set(
+                "peak_wall_force_n",
+                sphmc::tables::metrics::Value::Real(
+                    r.metrics.real("peak_wall_force_n").map(|f| 1.5 * f),
+                ),
+            );
         }
     });
     let out = stats(&[a.to_str().unwrap(), "--compare", b.to_str().unwrap()]);
@@ -264,8 +274,8 @@ fn compare_two_ensembles() {
     let values = |dir: &Path| -> Vec<f64> {
         specimens(dir)
             .iter()
-            .filter(|r| r.variant == VARIANT_HETEROGENEOUS && r.status == "ok")
-            .map(|r| r.peak_wall_force_n.unwrap())
+            .filter(|r| r.variant == Variant::Heterogeneous && r.status == Status::Ok)
+            .map(|r| r.metrics.real("peak_wall_force_n").unwrap())
             .collect()
     };
     let want = sphmc::stats::compare_metric("peak_wall_force_n", &values(&a), &values(&b));
@@ -309,8 +319,8 @@ fn bootstrap_seed_reproducible_and_changeable() {
     // The seed reaches the bootstrap: the library's interval with that seed, bit for bit.
     let forces: Vec<f64> = specimens(&dir)
         .iter()
-        .filter(|r| r.variant == VARIANT_HETEROGENEOUS)
-        .map(|r| r.peak_wall_force_n.unwrap())
+        .filter(|r| r.variant == Variant::Heterogeneous)
+        .map(|r| r.metrics.real("peak_wall_force_n").unwrap())
         .collect();
     for (r, seed) in [(seven, 7), (default, 2026)] {
         let want = sphmc::stats::bootstrap::mean_interval(&forces, 0.95, seed).unwrap();
@@ -329,9 +339,9 @@ fn unusable_folders_are_clear_errors() {
     let none_ok = derive(quick_folder(), "none_ok", |rows| {
         for r in rows
             .iter_mut()
-            .filter(|r| r.variant == VARIANT_HETEROGENEOUS)
+            .filter(|r| r.variant == Variant::Heterogeneous)
         {
-            r.status = STATUS_UNSTABLE.to_string();
+            r.status = Status::Unstable;
         }
     });
     let o = sphmc(&["stats", none_ok.to_str().unwrap()]);
@@ -344,9 +354,9 @@ fn one_specimen_and_no_baseline() {
     let one = derive(quick_folder(), "one", |rows| {
         for r in rows
             .iter_mut()
-            .filter(|r| r.variant == VARIANT_HETEROGENEOUS && r.seed > 1)
+            .filter(|r| r.variant == Variant::Heterogeneous && r.seed > 1)
         {
-            r.status = STATUS_UNSTABLE.to_string();
+            r.status = Status::Unstable;
             r.message = "test: marked unstable".to_string();
         }
     });
@@ -384,7 +394,7 @@ fn one_specimen_and_no_baseline() {
 
     // No homogeneous row: everything is summarised, nothing compared.
     let no_base = derive(quick_folder(), "no_base", |rows| {
-        rows.retain(|r| r.variant != VARIANT_HOMOGENEOUS)
+        rows.retain(|r| r.variant != Variant::Homogeneous)
     });
     let out = stats(&[no_base.to_str().unwrap()]);
     assert_fits_100_columns(&out);

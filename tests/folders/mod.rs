@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use sphmc::results::SpecimenRow;
+use sphmc::tables::SpecimenRow;
 use sphmc::tables::{read_specimens, write_specimens};
 
 use crate::common::{repo_file, sphmc, stderr};

@@ -56,7 +56,7 @@ except ImportError:
 
 PYARROW_TYPES = {"Int64": pa.int64(), "Float64": pa.float64(), "Utf8": pa.string(), "Boolean": pa.bool_()}
 DUCKDB_TYPES = {"Int64": "BIGINT", "Float64": "DOUBLE", "Utf8": "VARCHAR", "Boolean": "BOOLEAN"}
-# Written down here independently of the Rust schema (design.md section 5).
+# Written down here independently of the Rust schema (docs/tables.md §1).
 FIXED = {
     "specimens": {"seed": "Int64", "variant": "Utf8", "status": "Utf8", "message": "Utf8", "failed": "Boolean",
                   "crack_count": "Int64", "crushed_volume_m3": "Float64", "failure_time_s": "Float64",

@@ -2,7 +2,7 @@
 //! reading an output folder's tables with sphmc's own reader, comparing tables bit for bit.
 #![allow(dead_code)]
 
-use sphmc::results::{SpecimenRow, TimeSeriesRow};
+use sphmc::tables::{SpecimenRow, TimeSeriesRow};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -99,7 +99,8 @@ pub fn assert_same_tables(a: &Path, b: &Path) {
 }
 
 pub fn assert_no_duplicates(rows: &[SpecimenRow]) {
-    let mut keys: Vec<(&str, i64)> = rows.iter().map(|r| (r.variant.as_str(), r.seed)).collect();
+    let mut keys: Vec<(sphmc::tables::Variant, i64)> =
+        rows.iter().map(|r| (r.variant, r.seed)).collect();
     let n = keys.len();
     keys.sort();
     keys.dedup();

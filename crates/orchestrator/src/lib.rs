@@ -1,33 +1,22 @@
 //! sphmc: ensembles of heterogeneous SPH concrete specimens.
 //!
-//! The library behind the `sphmc` binary: ensemble files ([`config`]), one specimen
-//! ([`specimen`]), result rows ([`results`]) and their Parquet tables ([`tables`]), VTK
-//! snapshots ([`vtk`]), pictures ([`face_map`], [`mass_plots`], [`pictures`]), statistics
-//! ([`stats`]) and the commands ([`cmd_check`], [`cmd_specimen`], [`bench`], [`material_cmd`]).
+//! The library behind the `sphmc` binary, one folder per layer:
+//!
+//! - [`commands`]: one file per subcommand, a thin layer of argument parsing over the rest;
+//! - [`ensemble`]: the ensemble file, one specimen, the parallel seed sweep, the stop rule,
+//!   progress, and the output folder (manifest, shards, lock);
+//! - [`tables`]: the rows of the Parquet tables next to their layouts, and the metric
+//!   registry every table, statistic and report reads;
+//! - [`analysis`]: an ensemble folder reduced to statistics against the homogeneous baseline
+//!   (on the pure functions of the `sphmc-stats` crate, re-exported as [`stats`]);
+//! - [`pictures`]: face maps, damage and mass pictures, statistical plots, the report, VTK;
+//! - [`fsio`]: the one way files are written (atomic, fsynced) and the run lock.
 
 pub mod analysis;
-pub mod bench;
-pub mod cmd_check;
-pub mod cmd_merge;
-pub mod cmd_report;
-pub mod cmd_run;
-pub mod cmd_slurm;
-pub mod cmd_specimen;
-pub mod cmd_stats;
-pub mod config;
-pub mod face_map;
-pub mod mass_plots;
-pub mod material_cmd;
+pub mod commands;
+pub mod ensemble;
+pub mod fsio;
 pub mod pictures;
-pub mod plots;
-pub mod progress;
-pub mod report;
-pub mod results;
-pub mod runner;
-pub mod seeds;
-pub mod shards;
-pub mod specimen;
-pub mod stats;
 pub mod tables;
-pub mod until;
-pub mod vtk;
+
+pub use sphmc_stats as stats;

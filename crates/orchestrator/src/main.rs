@@ -15,39 +15,39 @@ struct Cli {
 enum Command {
     /// Print the resolved set-up of an ensemble file (particles, material parameters, time
     /// step, steps, cost).
-    Check(sphmc::cmd_check::CheckArgs),
+    Check(sphmc::commands::check::CheckArgs),
     /// Run one specimen of an ensemble file and print its failure metrics.
-    Specimen(sphmc::cmd_specimen::SpecimenOptions),
+    Specimen(sphmc::commands::specimen::SpecimenOptions),
     /// Benchmark the solver on the paper's disc (10,112 particles, 15 m/s onto the floor).
-    Bench(sphmc::bench::BenchArgs),
+    Bench(sphmc::commands::bench::BenchArgs),
     /// Drive one material point of the concrete model along a stress path (uniaxial
     /// compression, tension, triaxial compression, hydrostatic, pure shear,
     /// tension-then-compression).
-    Material(sphmc::material_cmd::MaterialArgs),
+    Material(sphmc::commands::material::MaterialArgs),
     /// Run an ensemble: the homogeneous baseline and a sweep of seeds, in parallel, into
     /// Parquet tables; rerunning resumes.
-    Run(sphmc::cmd_run::RunArgs),
+    Run(sphmc::commands::run::RunArgs),
     /// Write a Slurm job-array script that runs the ensemble in shards.
-    Slurm(sphmc::cmd_slurm::SlurmArgs),
+    Slurm(sphmc::commands::slurm::SlurmArgs),
     /// Build the tables of an output folder from all its shards.
-    Merge(sphmc::cmd_merge::MergeArgs),
+    Merge(sphmc::commands::merge::MergeArgs),
     /// Statistics of an ensemble against its homogeneous baseline (and another ensemble).
-    Stats(sphmc::cmd_stats::StatsArgs),
+    Stats(sphmc::commands::stats::StatsArgs),
     /// Write a report (Markdown and PNG figures) of an ensemble's results.
-    Report(sphmc::cmd_report::ReportArgs),
+    Report(sphmc::commands::report::ReportArgs),
 }
 
 fn main() -> ExitCode {
     let result = match Cli::parse().command {
-        Command::Check(a) => sphmc::cmd_check::command(&a),
-        Command::Specimen(a) => sphmc::cmd_specimen::command(&a),
-        Command::Bench(a) => sphmc::bench::command(&a),
-        Command::Material(a) => sphmc::material_cmd::run(&a),
-        Command::Run(a) => sphmc::cmd_run::command(&a),
-        Command::Slurm(a) => sphmc::cmd_slurm::command(&a),
-        Command::Merge(a) => sphmc::cmd_merge::command(&a),
-        Command::Stats(a) => sphmc::cmd_stats::command(&a),
-        Command::Report(a) => sphmc::cmd_report::command(&a),
+        Command::Check(a) => sphmc::commands::check::command(&a),
+        Command::Specimen(a) => sphmc::commands::specimen::command(&a),
+        Command::Bench(a) => sphmc::commands::bench::command(&a),
+        Command::Material(a) => sphmc::commands::material::command(&a),
+        Command::Run(a) => sphmc::commands::run::command(&a),
+        Command::Slurm(a) => sphmc::commands::slurm::command(&a),
+        Command::Merge(a) => sphmc::commands::merge::command(&a),
+        Command::Stats(a) => sphmc::commands::stats::command(&a),
+        Command::Report(a) => sphmc::commands::report::command(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

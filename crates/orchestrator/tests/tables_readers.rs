@@ -18,10 +18,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use serde_json::json;
-use sphmc::results::{
-    STATUS_OK, STATUS_UNSTABLE, SpecimenResult, SpecimenRow, TimeSeriesRow, VARIANT_HETEROGENEOUS,
-    VARIANT_HOMOGENEOUS,
-};
+use sphmc::ensemble::result::SpecimenResult;
+use sphmc::tables::metrics::Value;
+use sphmc::tables::{MetricValues, SpecimenRow, Status, TimeSeriesRow, Variant};
 use sphmc::tables::{
     TableMetadata, read_specimens, read_timeseries, specimens_schema, timeseries_schema,
     write_specimens, write_timeseries,
@@ -48,39 +47,58 @@ const END_TIME_S: f64 = 2.0e-3;
 fn specimen(seed: i64, noise: &mut Noise) -> SpecimenRow {
     let mut n = || 1.0 + 0.05 * (noise.next() - 0.5);
     let failure = 4.1e-4 * n();
+    // The noise is drawn in column order, as the rows were always made.
+    let wall_seconds = 95.0 * n();
+    let mut metrics = MetricValues::missing();
+    metrics.set("crack_count", Value::Count(Some(1 + seed % 3)));
+    metrics.set("cracked_particles", Value::Count(Some(600 + 13 * seed)));
+    metrics.set("crushed_particles", Value::Count(Some(40 + seed)));
+    metrics.set(
+        "crushed_volume_m3",
+        Value::Real(Some((40 + seed) as f64 * 1.0e-9)),
+    );
+    metrics.set(
+        "crushed_mass_kg",
+        Value::Real(Some((40 + seed) as f64 * 2.3e-6 * n())),
+    );
+    metrics.set("failed", Value::Flag(true));
+    metrics.set("failure_time_s", Value::Real(Some(failure)));
+    metrics.set("damage_onset_time_s", Value::Real(Some(2.0e-5 * n())));
+    metrics.set("peak_wall_force_n", Value::Real(Some(2.6e5 * n())));
+    metrics.set("peak_wall_force_time_s", Value::Real(Some(1.4e-4 * n())));
+    metrics.set("rebound_velocity_m_per_s", Value::Real(Some(0.8 * n())));
+    metrics.set("kinetic_energy_j", Value::Real(Some(0.9 * n())));
+    metrics.set("internal_energy_j", Value::Real(Some(0.3 * n())));
+    metrics.set("dissipated_energy_j", Value::Real(Some(30.0 * n())));
+    metrics.set("energy_balance_error", Value::Real(Some(-2.0e-3 * n())));
+    metrics.set("impulse_balance_error", Value::Real(Some(4.0e-3 * n())));
+    metrics.set("fragment_count", Value::Count(Some(2 + seed % 2)));
+    metrics.set(
+        "largest_fragment_mass_fraction",
+        Value::Real(Some(0.55 * n())),
+    );
+    metrics.set("max_damage", Value::Real(Some(1.0)));
+    metrics.set("mean_damage", Value::Real(Some(0.08 * n())));
+    metrics.set("largest_crack_particles", Value::Count(Some(300 + seed)));
+    metrics.set(
+        "largest_crack_extent_fraction",
+        Value::Real(Some(0.95 * n())),
+    );
+    metrics.set(
+        "largest_crack_mean_x_m",
+        Value::Real(Some(1.0e-3 * (n() - 1.0))),
+    );
     SpecimenRow {
         seed,
-        variant: VARIANT_HETEROGENEOUS.to_string(),
-        status: STATUS_OK.to_string(),
+        variant: Variant::Heterogeneous,
+        status: Status::Ok,
         message: String::new(),
         n_particles: 10_240,
         steps: 41_000 + seed * 17,
         end_time_s: END_TIME_S,
-        wall_seconds: 95.0 * n(),
+        wall_seconds,
         mass_digest: format!("{:016x}", (seed as u64).wrapping_mul(0x2545_f491_4f6c_dd1d)),
-        crack_count: Some(1 + seed % 3),
-        cracked_particles: Some(600 + 13 * seed),
-        crushed_particles: Some(40 + seed),
-        crushed_volume_m3: Some((40 + seed) as f64 * 1.0e-9),
-        crushed_mass_kg: Some((40 + seed) as f64 * 2.3e-6 * n()),
-        failed: true,
-        failure_time_s: Some(failure),
-        damage_onset_time_s: Some(2.0e-5 * n()),
-        peak_wall_force_n: Some(2.6e5 * n()),
-        peak_wall_force_time_s: Some(1.4e-4 * n()),
-        rebound_velocity_m_per_s: Some(0.8 * n()),
-        kinetic_energy_j: Some(0.9 * n()),
-        internal_energy_j: Some(0.3 * n()),
-        dissipated_energy_j: Some(30.0 * n()),
-        energy_balance_error: Some(-2.0e-3 * n()),
-        impulse_balance_error: Some(4.0e-3 * n()),
-        fragment_count: Some(2 + seed % 2),
-        largest_fragment_mass_fraction: Some(0.55 * n()),
-        max_damage: Some(1.0),
-        mean_damage: Some(0.08 * n()),
-        largest_crack_particles: Some(300 + seed),
-        largest_crack_extent_fraction: Some(0.95 * n()),
-        largest_crack_mean_x_m: Some(1.0e-3 * (n() - 1.0)),
+        metrics,
     }
 }
 
@@ -89,28 +107,32 @@ fn specimens() -> Vec<SpecimenRow> {
     let mut noise = Noise(2024);
     let mut rows = Vec::new();
     let mut baseline = specimen(0, &mut noise);
-    baseline.variant = VARIANT_HOMOGENEOUS.to_string();
-    baseline.failed = false;
-    baseline.failure_time_s = None;
+    baseline.variant = Variant::Homogeneous;
+    baseline.metrics.set("failed", Value::Flag(false));
+    baseline.metrics.set("failure_time_s", Value::Real(None));
     rows.push(baseline);
     for seed in 1..=6 {
         rows.push(specimen(seed, &mut noise));
     }
     let censored = &mut rows[4];
-    censored.failed = false;
-    censored.failure_time_s = None;
-    censored.largest_crack_mean_x_m = None;
+    censored.metrics.set("failed", Value::Flag(false));
+    censored.metrics.set("failure_time_s", Value::Real(None));
+    censored
+        .metrics
+        .set("largest_crack_mean_x_m", Value::Real(None));
     let mut unstable = specimen(7, &mut noise);
-    unstable.status = STATUS_UNSTABLE.to_string();
+    unstable.status = Status::Unstable;
     unstable.message = "particle 4711 left the domain at t = 1.2e-4 s — Δt → 0 ✗".to_string();
-    unstable.impulse_balance_error = None;
-    unstable.failed = false;
-    unstable.failure_time_s = None;
+    unstable
+        .metrics
+        .set("impulse_balance_error", Value::Real(None));
+    unstable.metrics.set("failed", Value::Flag(false));
+    unstable.metrics.set("failure_time_s", Value::Real(None));
     rows.push(unstable);
     rows.push(
         SpecimenResult::failed_to_run(
             8,
-            VARIANT_HETEROGENEOUS,
+            Variant::Heterogeneous,
             "set-up failed: heterogeneity.bounds must be < 1".to_string(),
             0.01,
         )
@@ -123,7 +145,7 @@ fn series(rows: &[SpecimenRow]) -> Vec<TimeSeriesRow> {
     let mut noise = Noise(99);
     let mut out = Vec::new();
     for r in rows {
-        let fail = r.failure_time_s.unwrap_or(f64::INFINITY);
+        let fail = r.failure_time_s().unwrap_or(f64::INFINITY);
         for k in 0..SAMPLES {
             let t = END_TIME_S * k as f64 / (SAMPLES - 1) as f64;
             let mut n = || 1.0 + 0.01 * (noise.next() - 0.5);
@@ -162,8 +184,8 @@ fn columns(schema: &arrow_schema::Schema) -> serde_json::Value {
 /// What the readers must see, computed from the rows (not from the files).
 fn expected(spec: &[SpecimenRow], ts: &[TimeSeriesRow], meta: &TableMetadata) -> serde_json::Value {
     let count = |p: &dyn Fn(&SpecimenRow) -> bool| spec.iter().filter(|r| p(r)).count();
-    let unstable = spec.iter().find(|r| r.status == STATUS_UNSTABLE).unwrap();
-    let failed = spec.iter().find(|r| r.failed).unwrap();
+    let unstable = spec.iter().find(|r| r.status == Status::Unstable).unwrap();
+    let failed = spec.iter().find(|r| r.failed()).unwrap();
     let mut keys = serde_json::Map::new();
     for (k, v) in [
         ("sphmc.version", &meta.version),
@@ -184,25 +206,25 @@ fn expected(spec: &[SpecimenRow], ts: &[TimeSeriesRow], meta: &TableMetadata) ->
             "file": "specimens.parquet",
             "rows": spec.len(),
             "columns": columns(&specimens_schema()),
-            "ok_rows": count(&|r| r.status == STATUS_OK),
-            "failed_rows": count(&|r| r.failed),
-            "null_failure_time_s": count(&|r| r.failure_time_s.is_none()),
-            "homogeneous_rows": count(&|r| r.variant == VARIANT_HOMOGENEOUS),
+            "ok_rows": count(&|r| r.status == Status::Ok),
+            "failed_rows": count(&|r| r.failed()),
+            "null_failure_time_s": count(&|r| r.failure_time_s().is_none()),
+            "homogeneous_rows": count(&|r| r.variant == Variant::Homogeneous),
             "seed_sum": spec.iter().map(|r| r.seed).sum::<i64>(),
             "probes": [
                 {"seed": unstable.seed, "status": unstable.status, "message": unstable.message,
-                 "failure_time_s": unstable.failure_time_s, "failed": unstable.failed,
-                 "peak_wall_force_n": unstable.peak_wall_force_n},
+                 "failure_time_s": unstable.failure_time_s(), "failed": unstable.failed(),
+                 "peak_wall_force_n": unstable.metrics.real("peak_wall_force_n")},
                 {"seed": failed.seed, "status": failed.status, "message": failed.message,
-                 "failure_time_s": failed.failure_time_s, "failed": failed.failed,
-                 "peak_wall_force_n": failed.peak_wall_force_n},
+                 "failure_time_s": failed.failure_time_s(), "failed": failed.failed(),
+                 "peak_wall_force_n": failed.metrics.real("peak_wall_force_n")},
             ],
         },
         "timeseries": {
             "file": "timeseries.parquet",
             "rows": ts.len(),
             "columns": columns(&timeseries_schema()),
-            "homogeneous_rows": ts.iter().filter(|r| r.variant == VARIANT_HOMOGENEOUS).count(),
+            "homogeneous_rows": ts.iter().filter(|r| r.variant == Variant::Homogeneous).count(),
             "through_crack_rows": ts.iter().filter(|r| r.through_crack).count(),
             "last_kinetic_energy_j": ts.last().unwrap().kinetic_energy_j,
         },

@@ -1,6 +1,6 @@
 //! VTK snapshots read back by independent readers.
 //!
-//! Builds the paper's disc (design.md §2: 10,112 particles at dx = 2.5 mm), sets every field
+//! Builds the paper's disc (docs/validation.md §1.2: 10,112 particles at dx = 2.5 mm), sets every field
 //! to a closed-form function of the creation index k, shuffles the particles into a working
 //! order different from creation order, and writes `single.vtu` (with `write_vtu`) and a
 //! 2-snapshot series `snap.pvd` (with `SnapshotSeries`) into a temporary directory. Then it
@@ -13,7 +13,7 @@
 //! and says so — unless `SPHMC_SKIP_PYTHON_TESTS=1`, in which case it prints that it skipped
 //! the readers and passes (the files are still written and checked for size).
 
-use sphmc::vtk::{SnapshotSeries, write_vtu};
+use sphmc::pictures::vtk::{SnapshotSeries, write_vtu};
 use sphmc_solver::Geometry;
 use sphmc_solver::particles::Particles;
 use sphmc_solver::tensor::{Sym3, Vec3};

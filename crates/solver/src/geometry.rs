@@ -125,7 +125,7 @@ impl Geometry {
         }
     }
 
-    /// Extent along the vertical (fall) direction, m — the "diameter" of design.md §4 for the
+    /// Extent along the vertical (fall) direction, m — the "diameter" of docs/metrics.md §1 for the
     /// disc.
     pub fn height(&self) -> f64 {
         match *self {

@@ -125,3 +125,13 @@ pub fn check_particles(
         bad.map(|b| (p.id[i], b))
     })
 }
+
+/// The message of a caught panic (`catch_unwind`'s payload): the `String` or `&str` that
+/// `panic!` was given, or "unknown panic".
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "unknown panic".into())
+}

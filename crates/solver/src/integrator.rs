@@ -321,11 +321,7 @@ impl<M: Material> Simulation<M> {
                 .collect_into_vec(&mut self.mat_out)
         }));
         if let Err(e) = result {
-            let msg = e
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "unknown panic".into());
+            let msg = crate::guard::panic_message(e.as_ref());
             return Err(SimError {
                 step: self.step,
                 time: self.t,

@@ -1,4 +1,4 @@
-//! Failure metrics of one specimen, as `shared/docs/design.md` §4 defines them.
+//! Failure metrics of one specimen, as `docs/metrics.md` §1 defines them.
 //!
 //! Everything is evaluated on the *initial* (reference) configuration: a particle is
 //! - **crushed** when its ductile damage is at least `crush` (a particle that is both counts as
@@ -14,7 +14,7 @@
 //! impact direction is at least `through_fraction` of the body's height. A **fragment** is a
 //! connected component of intact particles with at least `min_crack_particles` members.
 //!
-//! The length criterion is ours, beyond `shared/docs/design.md` §4: the concrete model cracks
+//! The length criterion is ours, beyond `docs/metrics.md` §1: the concrete model cracks
 //! the flanks of the contact zone (where the crushed core pushes the material sideways) into
 //! compact damaged patches 10–15 % of the diameter across, at every resolution tried (40 and 80
 //! particles across the paper's disc). They belong to the contact's damage, which the paper's
@@ -281,7 +281,7 @@ impl DamageSummary {
     }
 }
 
-/// Reduce a damage field (creation order) to the metrics of design.md §4.
+/// Reduce a damage field (creation order) to the metrics of docs/metrics.md §1.
 pub fn summarize(
     conn: &Connectivity,
     d_brittle: &[f64],

@@ -38,7 +38,7 @@ pub struct TimeSample {
     pub max_damage: f64,
 }
 
-/// The per-specimen metrics of design.md §4 (SI units in the names).
+/// The per-specimen metrics of docs/metrics.md §1 (SI units in the names).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SpecimenMetrics {
     pub crack_count: usize,

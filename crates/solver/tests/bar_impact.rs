@@ -4,7 +4,7 @@
 //! Strength of Materials", 1972, §1.3): on impact a compressive wave of stress `ρ c v`
 //! (`c = √(E/ρ)` the bar-wave speed) runs up the bar, reflects at the free top end as an
 //! unloading wave and arrives back at the floor after `2L/c`, when the bar leaves the floor at
-//! its impact speed. Shared/docs/peers-and-validation.md §5.2.
+//! its impact speed. See docs/validation.md §3.2.
 //!
 //! Run with the kernel-gradient correction: without it the truncated kernel at the bar's free
 //! lateral surfaces makes a few-particle-wide bar 10–20 % too soft (measured: −20 % stress at

@@ -1,8 +1,10 @@
-//! CSCM (LS-DYNA *MAT_159) verification: the targets T1–T17 of shared/docs/cscm.md §7, the full
+//! CSCM (LS-DYNA *MAT_159) verification: the targets T1–T17 of docs/cscm.md §7, the full
 //! model through the single-point driver, objectivity, robustness, and the INCRE convergence.
 //!
 //! Unless stated otherwise the concrete is the paper's (f'c = 43.1 MPa, aggregate 8 mm,
-//! GFT = 83.25 J/m², Table 1 of reference/randomized-failure-sph-paper.txt) with L = 2.5 mm.
+//! GFT = 83.25 J/m², Table 1 of Hušek, Hokeš, Kala & Král,
+//! "A Simple Solution for Randomized Failure Modeling with the SPH Method"
+//! (docs/README.md §1)) with L = 2.5 mm.
 
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;

@@ -1,4 +1,4 @@
-//! Properties and statistics of the seeded mass fields (design.md §3, §6; the paper's §4).
+//! Properties and statistics of the seeded mass fields (docs/heterogeneity.md §1, §4; the paper's §4).
 //!
 //! Every test here is fast (well under a second each in the dev profile) and deterministic:
 //! fixed seeds, so a statistical check either always passes or always fails for a given build;

@@ -13,10 +13,8 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use crate::config::Ensemble;
-use crate::results::{
-    FieldRow, STATUS_OK, SpecimenRow, VARIANT_HETEROGENEOUS, VARIANT_HOMOGENEOUS,
-};
+use crate::ensemble::config::Ensemble;
+use crate::tables::{FieldRow, SpecimenRow, Status, Variant};
 use crate::tables::{TableMetadata, read_fields, read_specimens};
 
 /// The specimens table of a folder, sorted into baseline, ensemble and excluded rows.
@@ -60,7 +58,7 @@ impl EnsembleFolder {
         let mut specimens = Vec::new();
         let mut excluded = Vec::new();
         for r in &rows {
-            if !seen.insert((r.variant.clone(), r.seed)) {
+            if !seen.insert((r.variant, r.seed)) {
                 return Err(format!(
                     "{}: two rows for the {} specimen with seed {}; merge the shards again \
                      (`sphmc merge`)",
@@ -69,8 +67,8 @@ impl EnsembleFolder {
                     r.seed
                 ));
             }
-            match r.variant.as_str() {
-                VARIANT_HOMOGENEOUS => {
+            match r.variant {
+                Variant::Homogeneous => {
                     if baseline_row.is_some() {
                         return Err(format!(
                             "{}: more than one homogeneous (baseline) row",
@@ -79,16 +77,8 @@ impl EnsembleFolder {
                     }
                     baseline_row = Some(r.clone());
                 }
-                VARIANT_HETEROGENEOUS if r.status == STATUS_OK => specimens.push(r.clone()),
-                VARIANT_HETEROGENEOUS => excluded.push(r.clone()),
-                other => {
-                    return Err(format!(
-                        "{}: row with seed {} has variant {other:?}; allowed: \
-                         \"{VARIANT_HOMOGENEOUS}\", \"{VARIANT_HETEROGENEOUS}\"",
-                        table.display(),
-                        r.seed
-                    ));
-                }
+                Variant::Heterogeneous if r.status == Status::Ok => specimens.push(r.clone()),
+                Variant::Heterogeneous => excluded.push(r.clone()),
             }
         }
         specimens.sort_by_key(|r| r.seed);
@@ -110,7 +100,9 @@ impl EnsembleFolder {
 
     /// The baseline row when it can be used (status "ok").
     pub fn baseline(&self) -> Option<&SpecimenRow> {
-        self.baseline_row.as_ref().filter(|r| r.status == STATUS_OK)
+        self.baseline_row
+            .as_ref()
+            .filter(|r| r.status == Status::Ok)
     }
 
     /// An error unless at least one heterogeneous specimen has status "ok".
@@ -166,14 +158,14 @@ impl EnsembleFolder {
     }
 
     /// `DIR/fields/<variant>_<seed>.parquet`.
-    pub fn fields_path(&self, variant: &str, seed: i64) -> PathBuf {
+    pub fn fields_path(&self, variant: Variant, seed: i64) -> PathBuf {
         self.dir
             .join("fields")
             .join(format!("{variant}_{seed}.parquet"))
     }
 
     /// `DIR/pictures/<variant>_<seed>.png`.
-    pub fn picture_path(&self, variant: &str, seed: i64) -> PathBuf {
+    pub fn picture_path(&self, variant: Variant, seed: i64) -> PathBuf {
         self.dir
             .join("pictures")
             .join(format!("{variant}_{seed}.png"))
@@ -181,7 +173,11 @@ impl EnsembleFolder {
 
     /// A specimen's final fields: `Ok(None)` when the file does not exist, an error when it
     /// exists but cannot be read or is empty.
-    pub fn read_fields(&self, variant: &str, seed: i64) -> Result<Option<Vec<FieldRow>>, String> {
+    pub fn read_fields(
+        &self,
+        variant: Variant,
+        seed: i64,
+    ) -> Result<Option<Vec<FieldRow>>, String> {
         let path = self.fields_path(variant, seed);
         if !path.is_file() {
             return Ok(None);

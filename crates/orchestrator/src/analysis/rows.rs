@@ -1,81 +1,17 @@
 //! The tables of a summary: `summary.parquet` (one [`SummaryRow`] per summarised column of
 //! `specimens.parquet`) and `km.parquet` (one [`KaplanMeierRow`] per distinct observed time
-//! of the Kaplan–Meier curve). Their layouts and column docs are in `tables/summary.rs`; the
+//! of the Kaplan–Meier curve), flattened from the summary. The row types, their layouts and
+//! column docs are in `tables/summary.rs`; the
 //! failure probability, which is one number per ensemble, is in `summary.json` and in the
 //! `sphmc.summary.failure` metadata entry of both files.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::summary::EnsembleSummary;
 use crate::stats::Comparison;
 use crate::stats::survival::KaplanMeier;
 use crate::stats::wilcoxon::RankTestMethod;
-
-/// One row of `summary.parquet`: a metric of the ensemble against the homogeneous baseline
-/// (and, with `--compare`, against a second ensemble).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SummaryRow {
-    pub metric: String,
-    pub role: String,
-    pub unit: String,
-    pub n: i64,
-    pub n_skipped: i64,
-    pub n_excluded: i64,
-    pub mean: Option<f64>,
-    pub sd: Option<f64>,
-    pub se: Option<f64>,
-    pub median: Option<f64>,
-    pub q1: Option<f64>,
-    pub q3: Option<f64>,
-    pub min: Option<f64>,
-    pub max: Option<f64>,
-    pub ci95_low: Option<f64>,
-    pub ci95_high: Option<f64>,
-    pub bootstrap_ci95_low: Option<f64>,
-    pub bootstrap_ci95_high: Option<f64>,
-    pub bootstrap_seed: i64,
-    pub bootstrap_resamples: i64,
-    pub baseline: Option<f64>,
-    pub difference: Option<f64>,
-    pub difference_ci95_low: Option<f64>,
-    pub difference_ci95_high: Option<f64>,
-    pub t_statistic: Option<f64>,
-    pub t_p_value: Option<f64>,
-    pub wilcoxon_statistic: Option<f64>,
-    pub wilcoxon_p_value: Option<f64>,
-    pub wilcoxon_method: String,
-    pub cohens_d: Option<f64>,
-    pub share_above: Option<f64>,
-    pub share_below: Option<f64>,
-    pub share_equal: Option<f64>,
-    pub compare_n: Option<i64>,
-    pub compare_mean: Option<f64>,
-    pub compare_mean_difference: Option<f64>,
-    pub compare_welch_t: Option<f64>,
-    pub compare_welch_df: Option<f64>,
-    pub compare_welch_p_value: Option<f64>,
-    pub compare_mann_whitney_u: Option<f64>,
-    pub compare_mann_whitney_p_value: Option<f64>,
-    pub compare_mann_whitney_method: String,
-    pub compare_ks_statistic: Option<f64>,
-    pub compare_ks_p_value: Option<f64>,
-    pub compare_ks_method: String,
-    pub compare_hedges_g: Option<f64>,
-}
-
-/// One row of `km.parquet`: the Kaplan–Meier curve of the failure time at one distinct
-/// observed time.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct KaplanMeierRow {
-    pub time_s: f64,
-    pub at_risk: i64,
-    pub events: i64,
-    pub censored: i64,
-    pub survival: f64,
-    pub std_err: Option<f64>,
-    pub ci95_low: Option<f64>,
-    pub ci95_high: Option<f64>,
-}
+pub use crate::tables::{KaplanMeierRow, SummaryRow};
 
 /// The snake-case name a method serialises to ("" when there is none).
 fn method<T: Serialize>(m: Option<T>) -> String {
@@ -88,7 +24,7 @@ fn rank_method(m: Option<RankTestMethod>) -> String {
     method(m)
 }
 
-/// The rows of `summary.parquet`, in the order of [`super::metrics::METRICS`].
+/// The rows of `summary.parquet`, in the order of [`crate::tables::metrics::summarised`].
 pub fn summary_rows(s: &EnsembleSummary) -> Vec<SummaryRow> {
     let cmp: Vec<Option<&Comparison>> = s
         .metrics

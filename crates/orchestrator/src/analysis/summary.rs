@@ -9,10 +9,7 @@
 
 use serde::Serialize;
 
-use super::conclusion;
 use super::folder::EnsembleFolder;
-use super::metrics::{METRICS, MetricDef, Role};
-use crate::results::SpecimenRow;
 use crate::stats::bootstrap::DEFAULT_RESAMPLES;
 use crate::stats::convergence::{ConvergencePoint, running_convergence};
 use crate::stats::intervals::wilson_interval;
@@ -20,9 +17,11 @@ use crate::stats::summary::LEVEL;
 use crate::stats::{
     Comparison, FailureSummary, MetricSummary, compare_metric, summarize_failure, summarize_metric,
 };
+use crate::tables::metrics::{Metric, Role, summarised};
+use crate::tables::{Named, SpecimenRow, Status, Variant};
 
 /// Largest bootstrap seed: seeds are stored as Int64 and must survive JSON readers exactly,
-/// like the specimen seeds (design.md §5).
+/// like the specimen seeds (docs/tables.md §2.1).
 pub const MAX_BOOTSTRAP_SEED: u64 = (1 << 53) - 1;
 
 /// Where the numbers come from.
@@ -53,8 +52,8 @@ pub struct Source {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Excluded {
     pub seed: i64,
-    pub variant: String,
-    pub status: String,
+    pub variant: Variant,
+    pub status: Status,
     pub message: String,
 }
 
@@ -80,7 +79,7 @@ pub struct Baseline {
     /// The folder has a homogeneous row.
     pub present: bool,
     /// Its status ("ok" means it is used as the baseline).
-    pub status: Option<String>,
+    pub status: Option<Status>,
     pub used: bool,
     /// Whether it formed a through crack, and when (s).
     pub failed: Option<bool>,
@@ -144,7 +143,8 @@ pub struct EnsembleSummary {
     pub convergence: Vec<MetricConvergence>,
     pub failure_convergence: Vec<ProportionPoint>,
     pub comparison: Option<ComparisonSection>,
-    /// The conclusion paragraph ([`conclusion::conclusion`]).
+    /// The conclusion paragraph ([`crate::analysis::conclusion::conclusion`]), filled in by
+    /// [`crate::analysis::files::compute`]; empty until then.
     pub conclusion: String,
 }
 
@@ -156,9 +156,9 @@ impl EnsembleSummary {
 }
 
 /// Values of one column over rows; null becomes NaN, which the summaries skip and count.
-fn values(def: &MetricDef, rows: &[SpecimenRow]) -> Vec<f64> {
+fn values(def: &Metric, rows: &[SpecimenRow]) -> Vec<f64> {
     rows.iter()
-        .map(|r| (def.value)(r).unwrap_or(f64::NAN))
+        .map(|r| r.metrics.number(def.column).unwrap_or(f64::NAN))
         .collect()
 }
 
@@ -171,7 +171,7 @@ fn source(folder: &EnsembleFolder) -> Source {
         .map(str::to_string);
     let bytes = file.as_ref().and_then(|f| std::fs::read(f).ok());
     let matches = file.as_ref().filter(|_| bytes.is_some()).map(|f| {
-        crate::config::Ensemble::load(std::path::Path::new(f))
+        crate::ensemble::config::Ensemble::load(std::path::Path::new(f))
             .ok()
             .map(|e| e.physics_hash())
             == physics_hash
@@ -193,12 +193,12 @@ fn counts(folder: &EnsembleFolder) -> Counts {
     let mut excluded: Vec<Excluded> = folder
         .baseline_row
         .iter()
-        .filter(|r| folder.baseline().is_none() && r.status != crate::results::STATUS_OK)
+        .filter(|r| folder.baseline().is_none() && r.status != Status::Ok)
         .chain(&folder.excluded)
         .map(|r| Excluded {
             seed: r.seed,
-            variant: r.variant.clone(),
-            status: r.status.clone(),
+            variant: r.variant,
+            status: r.status,
             message: r.message.clone(),
         })
         .collect();
@@ -235,8 +235,8 @@ fn counts(folder: &EnsembleFolder) -> Counts {
 /// Failure summary of the folder's sample.
 fn failure(folder: &EnsembleFolder) -> Result<FailureSummary, String> {
     let rows = &folder.specimens;
-    let failed: Vec<bool> = rows.iter().map(|r| r.failed).collect();
-    let times: Vec<Option<f64>> = rows.iter().map(|r| r.failure_time_s).collect();
+    let failed: Vec<bool> = rows.iter().map(|r| r.failed()).collect();
+    let times: Vec<Option<f64>> = rows.iter().map(|r| r.failure_time_s()).collect();
     let end: Vec<f64> = rows.iter().map(|r| r.end_time_s).collect();
     summarize_failure(&failed, &times, &end).map_err(|e| {
         let seed = match &e {
@@ -257,7 +257,7 @@ fn failure_convergence(rows: &[SpecimenRow]) -> Vec<ProportionPoint> {
     let mut failures = 0;
     let mut out = Vec::with_capacity(rows.len());
     for (i, r) in rows.iter().enumerate() {
-        failures += usize::from(r.failed);
+        failures += usize::from(r.failed());
         let n = i + 1;
         let w = wilson_interval(failures as u64, n as u64, LEVEL)
             .expect("0 <= failures <= n, n >= 1 and a valid level");
@@ -284,10 +284,9 @@ pub fn summarize(folder: &EnsembleFolder, bootstrap_seed: u64) -> Result<Ensembl
         ));
     }
     let base = folder.baseline();
-    let metrics = METRICS
-        .iter()
+    let metrics = summarised()
         .map(|def| {
-            let b = base.and_then(|r| (def.value)(r));
+            let b = base.and_then(|r| r.metrics.number(def.column));
             MetricEntry {
                 role: def.role,
                 unit: def.unit.to_string(),
@@ -301,8 +300,7 @@ pub fn summarize(folder: &EnsembleFolder, bootstrap_seed: u64) -> Result<Ensembl
             }
         })
         .collect();
-    let convergence = METRICS
-        .iter()
+    let convergence = summarised()
         .map(|def| {
             let finite: Vec<f64> = values(def, &folder.specimens)
                 .into_iter()
@@ -315,7 +313,7 @@ pub fn summarize(folder: &EnsembleFolder, bootstrap_seed: u64) -> Result<Ensembl
             }
         })
         .collect();
-    let mut s = EnsembleSummary {
+    let s = EnsembleSummary {
         sphmc_version: env!("CARGO_PKG_VERSION").to_string(),
         source: source(folder),
         level: LEVEL,
@@ -324,10 +322,10 @@ pub fn summarize(folder: &EnsembleFolder, bootstrap_seed: u64) -> Result<Ensembl
         counts: counts(folder),
         baseline: Baseline {
             present: folder.baseline_row.is_some(),
-            status: folder.baseline_row.as_ref().map(|r| r.status.clone()),
+            status: folder.baseline_row.as_ref().map(|r| r.status),
             used: base.is_some(),
-            failed: base.map(|r| r.failed),
-            failure_time_s: base.and_then(|r| r.failure_time_s),
+            failed: base.map(|r| r.failed()),
+            failure_time_s: base.and_then(|r| r.failure_time_s()),
             end_time_s: base.map(|r| r.end_time_s),
         },
         end_time_s: folder.end_time_s(),
@@ -338,7 +336,6 @@ pub fn summarize(folder: &EnsembleFolder, bootstrap_seed: u64) -> Result<Ensembl
         comparison: None,
         conclusion: String::new(),
     };
-    s.conclusion = conclusion::conclusion(&s);
     Ok(s)
 }
 
@@ -349,8 +346,7 @@ pub fn add_comparison(
     b: &EnsembleFolder,
 ) -> Result<(), String> {
     b.require_specimens()?;
-    let metrics = METRICS
-        .iter()
+    let metrics = summarised()
         .map(|def| {
             compare_metric(
                 def.column,
@@ -366,4 +362,77 @@ pub fn add_comparison(
         metrics,
     });
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ensemble::result::SpecimenResult;
+    use crate::tables::metrics::{TEST_METRIC, Value};
+    use crate::tables::{MetricValues, TableMetadata};
+
+    fn row(seed: i64, variant: Variant, test_value: i64) -> SpecimenRow {
+        let mut metrics = MetricValues::missing();
+        for m in crate::tables::metrics::METRICS {
+            let v = match m.kind {
+                crate::tables::metrics::Kind::Count => Value::Count(Some(seed)),
+                crate::tables::metrics::Kind::Real => Value::Real(Some(0.5 * seed as f64)),
+                crate::tables::metrics::Kind::Flag => Value::Flag(seed % 2 == 1),
+            };
+            metrics.set(m.column, v);
+        }
+        metrics.set(TEST_METRIC.column, Value::Count(Some(test_value)));
+        if seed % 2 == 0 {
+            metrics.set("failure_time_s", Value::Real(None));
+        }
+        SpecimenRow {
+            seed,
+            variant,
+            status: Status::Ok,
+            message: String::new(),
+            n_particles: 10,
+            steps: 5,
+            end_time_s: 1e-3,
+            wall_seconds: 1.0,
+            mass_digest: "0".repeat(16),
+            metrics,
+        }
+    }
+
+    /// The registry's test-only metric, which no code outside the registry names, is
+    /// summarised like every other metric: mean, baseline, difference, in the summary's order.
+    #[test]
+    fn a_metric_added_to_the_registry_alone_is_summarised() {
+        let specimens: Vec<SpecimenRow> = (1..=6)
+            .map(|s| row(s, Variant::Heterogeneous, 10 * s))
+            .collect();
+        let baseline = row(0, Variant::Homogeneous, 7);
+        let folder = EnsembleFolder {
+            dir: std::env::temp_dir(),
+            meta: TableMetadata::new("test", "{}", "{}"),
+            rows: std::iter::once(baseline.clone())
+                .chain(specimens.clone())
+                .collect(),
+            baseline_row: Some(baseline),
+            specimens,
+            excluded: Vec::new(),
+            ensemble_json: serde_json::json!({"ensemble": {"seed": 1}}),
+            manifest: None,
+        };
+        let s = summarize(&folder, 1).unwrap();
+        let entry = s
+            .metric(TEST_METRIC.column)
+            .expect("the test metric is summarised");
+        assert_eq!(entry.summary.n, 6);
+        assert_eq!(entry.summary.mean, Some(35.0));
+        assert_eq!(entry.summary.baseline, Some(7.0));
+        assert_eq!(entry.unit, "count");
+        assert_eq!(s.metrics.last().unwrap().summary.name, TEST_METRIC.column);
+        // The same metric in a shard: its key is written and read back.
+        let r = SpecimenResult::failed_to_run(3, Variant::Heterogeneous, "x".into(), 0.0);
+        let json = serde_json::to_value(&r).unwrap();
+        assert!(json["row"].get(TEST_METRIC.column).is_some(), "{json}");
+        let back: SpecimenResult = serde_json::from_value(json).unwrap();
+        assert_eq!(back, r);
+    }
 }

@@ -8,11 +8,11 @@
 
 use std::fmt::Write as _;
 
-use super::metrics::{LABEL_WIDTH, Role, metric};
 use super::numbers::{
     NONE, digits_apart, ms, opt, p_value, pad_left_aligned as left, pad_right_aligned as right, sig,
 };
 use super::summary::EnsembleSummary;
+use crate::tables::metrics::{Kind, LABEL_WIDTH, Role, metric};
 
 /// Widest line of the terminal output.
 pub const WIDTH: usize = 100;
@@ -247,7 +247,7 @@ fn metric_table(s: &EnsembleSummary, out: &mut String) {
     writeln!(out, "{}", "-".repeat(WIDTH)).unwrap();
     for e in &s.metrics {
         let m = &e.summary;
-        let integer = metric(&m.name).is_some_and(|d| d.integer);
+        let integer = metric(&m.name).is_some_and(|d| d.kind == Kind::Count);
         let k = display_exponent(
             &e.unit,
             integer,

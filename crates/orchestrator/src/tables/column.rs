@@ -1,7 +1,7 @@
 //! How one Rust field type becomes one Arrow column and back.
 //!
 //! Only the six field types of the result rows are supported. Each maps to exactly one Arrow
-//! type, chosen so that every reader of `shared/docs/ensembles-and-ecosystem.md` §2.2 sees
+//! type, chosen so that every reader of `docs/tables.md` §2 sees
 //! the same thing: signed Int64 (R arrow reads UInt64 as double), Float64, plain Utf8 (pyarrow
 //! cannot filter `string_view` against a string literal), and Boolean. A field that is an
 //! `Option` is a nullable column; every other column is non-nullable (Parquet `REQUIRED`).
@@ -10,6 +10,8 @@ use std::sync::Arc;
 
 use arrow_array::{Array, ArrayRef, BooleanArray, Float64Array, Int64Array, StringArray};
 use arrow_schema::DataType;
+
+use crate::tables::status::{Named, Status, Variant};
 
 /// A Rust field type that is stored as one Arrow column.
 pub(crate) trait Column: Sized {
@@ -180,3 +182,36 @@ impl Column for bool {
         Ok((0..flags.len()).map(|i| flags.value(i)).collect())
     }
 }
+
+/// The enumerations (`status`, `variant`): a non-null Utf8 column of their names; an unknown
+/// name read back is an error naming the row and the allowed names.
+macro_rules! named_column {
+    ($t:ty) => {
+        impl Column for $t {
+            const NULLABLE: bool = false;
+            const TYPE_NAME: &'static str = "Utf8";
+            const LABEL: &'static str = "Utf8";
+
+            fn data_type() -> DataType {
+                DataType::Utf8
+            }
+
+            fn to_array<'a>(values: impl Iterator<Item = &'a Self>) -> ArrayRef {
+                Arc::new(StringArray::from_iter_values(values.map(|v| v.as_str())))
+            }
+
+            fn from_array(array: &dyn Array, first_row: usize) -> Result<Vec<Self>, String> {
+                String::from_array(array, first_row)?
+                    .iter()
+                    .enumerate()
+                    .map(|(i, s)| {
+                        <$t as Named>::parse(s).map_err(|e| format!("row {}: {e}", first_row + i))
+                    })
+                    .collect()
+            }
+        }
+    };
+}
+
+named_column!(Status);
+named_column!(Variant);

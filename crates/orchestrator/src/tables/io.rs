@@ -1,9 +1,8 @@
 //! Writing a table atomically and reading it back with its schema checked.
 
-use std::fs::{self, File, OpenOptions};
-use std::path::{Path, PathBuf};
+use std::fs::File;
+use std::path::Path;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use arrow_array::RecordBatch;
 use arrow_schema::Schema;
@@ -78,80 +77,26 @@ pub(crate) fn write_table<R: TableRow>(
         .set_compression(Compression::ZSTD(level))
         .set_key_value_metadata(Some(key_values))
         .build();
-    write_atomically(path, |file| {
+    crate::fsio::write_atomically(path, |file| {
         let mut writer = ArrowWriter::try_new(file, schema, Some(props))?;
         writer.write(&batch)?;
-        writer.into_inner()
+        writer.close().map(|_| ())
     })
-}
-
-/// Distinguishes temporary files of one process (several tables may be written at once).
-static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
-
-/// Write through `write` into a new temporary file beside `path`, fsync it, rename it onto
-/// `path` and fsync the directory: a reader sees the old file or the whole new one, never a
-/// part (rename within one directory is atomic on POSIX file systems). On failure the
-/// temporary file is removed and `path` is untouched.
-fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(File) -> Result<File, ParquetError>,
-) -> Result<(), TableError> {
-    let name = path.file_name().ok_or_else(|| TableError::Io {
-        path: path.to_path_buf(),
-        action: "the path names no file".to_string(),
-        source: std::io::Error::from(std::io::ErrorKind::InvalidInput),
-    })?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let tmp = dir.join(format!(
-        ".{}.{}-{}.tmp",
-        name.to_string_lossy(),
-        std::process::id(),
-        TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let file = OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&tmp)
-        .map_err(io_error(
-            path,
-            format!("cannot create the temporary file {}", tmp.display()),
-        ))?;
-    let result = (|| {
-        let file = write(file).map_err(parquet_error(path))?;
-        file.sync_all().map_err(io_error(
-            path,
-            format!("cannot sync the temporary file {}", tmp.display()),
-        ))?;
-        drop(file);
-        fs::rename(&tmp, path).map_err(io_error(
-            path,
-            format!("cannot rename the temporary file {} onto it", tmp.display()),
-        ))?;
-        sync_dir(&dir).map_err(io_error(
-            path,
-            format!("cannot sync the directory {}", dir.display()),
-        ))
-    })();
-    if result.is_err() {
-        // Best effort: after a successful rename the name is gone and this does nothing.
-        let _ = fs::remove_file(&tmp);
-    }
-    result
-}
-
-/// Make the rename durable (POSIX: the directory entry lives in the directory).
-#[cfg(unix)]
-fn sync_dir(dir: &Path) -> std::io::Result<()> {
-    File::open(dir)?.sync_all()
-}
-
-/// Windows cannot open a directory as a file; its rename is durable with the file.
-#[cfg(not(unix))]
-fn sync_dir(_dir: &Path) -> std::io::Result<()> {
-    Ok(())
+    .map_err(|e| match e {
+        crate::fsio::WriteError::Content(source) => TableError::Parquet {
+            path: path.to_path_buf(),
+            source,
+        },
+        crate::fsio::WriteError::Io {
+            action,
+            tmp,
+            source,
+        } => TableError::Io {
+            path: path.to_path_buf(),
+            action: format!("cannot {action} the temporary file {}", tmp.display()),
+            source,
+        },
+    })
 }
 
 /// Read a whole table: its metadata, then every column of the layout by name (other

@@ -55,11 +55,14 @@ pub(crate) trait TableRow: Sized {
 
 /// Implements [`TableRow`] for a row struct from its column list
 /// `field: Type = "meaning",` (in field order) and a check function `fn(&[Row]) ->
-/// Result<(), ColumnProblem>`.
+/// Result<(), ColumnProblem>`. `metrics = FIELD in MODULE` appends the columns of a field
+/// whose columns are not fixed (the metric registry's): MODULE provides `column_docs`,
+/// `fields`, `columns` and `from_batch` for it.
 macro_rules! table_row {
     (
         $row:ident, $table:literal, check = $check:path,
         { $( $field:ident : $ty:ty = $meaning:expr ),+ $(,)? }
+        $(, metrics = $metrics:ident in $($values:ident)::+ )?
     ) => {
         impl $crate::tables::layout::TableRow for $row {
             const TABLE: &'static str = $table;
@@ -76,6 +79,9 @@ macro_rules! table_row {
                         meaning: $meaning,
                     }
                 ),+]
+                .into_iter()
+                $( .chain({ let _ = stringify!($metrics); $($values)::+::column_docs($table) }) )?
+                .collect()
             }
 
             fn fields() -> Vec<::arrow_schema::Field> {
@@ -87,11 +93,17 @@ macro_rules! table_row {
                         <$ty as Column>::NULLABLE,
                     )
                 ),+]
+                .into_iter()
+                $( .chain({ let _ = stringify!($metrics); $($values)::+::fields() }) )?
+                .collect()
             }
 
             fn columns(rows: &[Self]) -> Vec<::arrow_array::ArrayRef> {
                 use $crate::tables::column::Column;
                 vec![$( <$ty as Column>::to_array(rows.iter().map(|r| &r.$field)) ),+]
+                    .into_iter()
+                    $( .chain($($values)::+::columns(rows.iter().map(|r| &r.$metrics))) )?
+                    .collect()
             }
 
             fn from_batch(
@@ -115,12 +127,17 @@ macro_rules! table_row {
                             .into_iter()
                     };
                 )+
+                $( let mut $metrics = $($values)::+::from_batch(batch, first_row)?
+                    .into_iter(); )?
                 let mut rows = Vec::with_capacity(batch.num_rows());
                 for _ in 0..batch.num_rows() {
                     rows.push($row {
                         $( $field: $field
                             .next()
                             .expect("every column of a record batch has num_rows values"), )+
+                        $( $metrics: $metrics
+                            .next()
+                            .expect("every column of a record batch has num_rows values"), )?
                     });
                 }
                 Ok(rows)
@@ -136,12 +153,12 @@ macro_rules! table_row {
 pub(crate) use table_row;
 
 /// Largest seed every reader holds exactly: 2^53 − 1 (an IEEE double's integer range;
-/// JavaScript and pandas-via-JSON readers hold numbers as doubles), design.md §5.
-pub const MAX_SEED: i64 = (1 << 53) - 1;
+/// JavaScript and pandas-via-JSON readers hold numbers as doubles), docs/tables.md §2.1.
+pub const MAX_SEED: u64 = (1 << 53) - 1;
 
 /// Seeds must lie in [0, 2^53 − 1].
 pub(crate) fn check_seed(row: usize, seed: i64) -> Result<(), ColumnProblem> {
-    if (0..=MAX_SEED).contains(&seed) {
+    if (0..=MAX_SEED as i64).contains(&seed) {
         Ok(())
     } else {
         Err(ColumnProblem {

@@ -1,4 +1,4 @@
-//! File-level key/value metadata of every table (design.md §5–6): what is needed to rebuild
+//! File-level key/value metadata of every table (docs/tables.md §3): what is needed to rebuild
 //! and interpret the rows years later — the ensemble file, the thresholds, the program and the
 //! random-number stack that drew the masses.
 

@@ -1,11 +1,16 @@
-//! The Parquet tables (design.md §5): `specimens.parquet` (one row per specimen,
+//! The Parquet tables (`docs/tables.md`): `specimens.parquet` (one row per specimen,
 //! [`SpecimenRow`]) and `timeseries.parquet` (one row per specimen and output time,
-//! [`TimeSeriesRow`]), written with arrow-rs so that pyarrow, pandas, DuckDB, polars and R
-//! arrow read and filter them unchanged (`shared/docs/ensembles-and-ecosystem.md` §2.2).
+//! [`TimeSeriesRow`]), the final fields of each specimen ([`FieldRow`]) and the summary
+//! tables ([`SummaryRow`], [`KaplanMeierRow`]), written with arrow-rs so that pyarrow,
+//! pandas, DuckDB, polars and R arrow read and filter them unchanged. Each row type lives
+//! next to its layout; the metric columns of the specimens table come from the metric
+//! registry ([`metrics`]).
 //!
-//! Schema: one column per struct field, in field order; `i64` → Int64, `f64` → Float64,
-//! `String` → Utf8 (never LargeUtf8 or Utf8View), `bool` → Boolean; `Option` fields are the
-//! nullable columns and every other column is non-nullable. [`column_docs`] lists them.
+//! Schema: one column per struct field, in field order (the specimens table's metrics in
+//! registry order after its fixed fields); `i64` → Int64, `f64` → Float64, `String` and the
+//! enumerations ([`Status`], [`Variant`]) → Utf8 (never LargeUtf8 or Utf8View), `bool` →
+//! Boolean; `Option` fields are the nullable columns and every other column is
+//! non-nullable. [`column_docs`] lists them.
 //! Files are ZSTD-compressed, carry [`TableMetadata`] as file-level key/value metadata, and
 //! are written atomically (temporary file, fsync, rename).
 //!
@@ -18,9 +23,12 @@ mod fields;
 mod io;
 mod layout;
 mod metadata;
+pub mod metrics;
 mod specimens;
+mod status;
 mod summary;
 mod timeseries;
+mod values;
 
 #[cfg(test)]
 mod tests;
@@ -29,9 +37,14 @@ use std::path::Path;
 
 use arrow_schema::SchemaRef;
 
-use crate::analysis::rows::{KaplanMeierRow, SummaryRow};
-use crate::results::{FieldRow, SpecimenRow, TimeSeriesRow};
 use layout::TableRow;
+
+pub use fields::{FieldRow, field_rows, particles_from_fields};
+pub use specimens::SpecimenRow;
+pub use status::{Named, Status, Variant};
+pub use summary::{KaplanMeierRow, SummaryRow};
+pub use timeseries::TimeSeriesRow;
+pub use values::MetricValues;
 
 pub use error::TableError;
 pub use layout::MAX_SEED;
@@ -39,10 +52,9 @@ pub use metadata::{
     KEY_ENSEMBLE, KEY_ENSEMBLE_SHA256, KEY_GIT_REVISION, KEY_RNG, KEY_THRESHOLDS, KEY_VERSION,
     REQUIRED_KEYS, TableMetadata, rng_json, sha256_hex,
 };
-pub use specimens::STATUSES;
 
 /// Write `specimens.parquet` at `path`. Fails, touching nothing, on a seed outside
-/// 0..=2^53-1, a status other than [`STATUSES`], or invalid metadata.
+/// 0..=2^53-1 (or not fitting the variant), or invalid metadata.
 pub fn write_specimens(
     path: &Path,
     rows: &[SpecimenRow],

@@ -5,7 +5,74 @@
 //! `sphmc.summary.failure` metadata entry; both files carry the specimens table's metadata
 //! plus `sphmc.summary.*` entries.
 
-use crate::analysis::rows::{KaplanMeierRow, SummaryRow};
+use serde::{Deserialize, Serialize};
+
+/// One row of `summary.parquet`: a metric of the ensemble against the homogeneous baseline
+/// (and, with `--compare`, against a second ensemble).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SummaryRow {
+    pub metric: String,
+    pub role: String,
+    pub unit: String,
+    pub n: i64,
+    pub n_skipped: i64,
+    pub n_excluded: i64,
+    pub mean: Option<f64>,
+    pub sd: Option<f64>,
+    pub se: Option<f64>,
+    pub median: Option<f64>,
+    pub q1: Option<f64>,
+    pub q3: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub ci95_low: Option<f64>,
+    pub ci95_high: Option<f64>,
+    pub bootstrap_ci95_low: Option<f64>,
+    pub bootstrap_ci95_high: Option<f64>,
+    pub bootstrap_seed: i64,
+    pub bootstrap_resamples: i64,
+    pub baseline: Option<f64>,
+    pub difference: Option<f64>,
+    pub difference_ci95_low: Option<f64>,
+    pub difference_ci95_high: Option<f64>,
+    pub t_statistic: Option<f64>,
+    pub t_p_value: Option<f64>,
+    pub wilcoxon_statistic: Option<f64>,
+    pub wilcoxon_p_value: Option<f64>,
+    pub wilcoxon_method: String,
+    pub cohens_d: Option<f64>,
+    pub share_above: Option<f64>,
+    pub share_below: Option<f64>,
+    pub share_equal: Option<f64>,
+    pub compare_n: Option<i64>,
+    pub compare_mean: Option<f64>,
+    pub compare_mean_difference: Option<f64>,
+    pub compare_welch_t: Option<f64>,
+    pub compare_welch_df: Option<f64>,
+    pub compare_welch_p_value: Option<f64>,
+    pub compare_mann_whitney_u: Option<f64>,
+    pub compare_mann_whitney_p_value: Option<f64>,
+    pub compare_mann_whitney_method: String,
+    pub compare_ks_statistic: Option<f64>,
+    pub compare_ks_p_value: Option<f64>,
+    pub compare_ks_method: String,
+    pub compare_hedges_g: Option<f64>,
+}
+
+/// One row of `km.parquet`: the Kaplan–Meier curve of the failure time at one distinct
+/// observed time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KaplanMeierRow {
+    pub time_s: f64,
+    pub at_risk: i64,
+    pub events: i64,
+    pub censored: i64,
+    pub survival: f64,
+    pub std_err: Option<f64>,
+    pub ci95_low: Option<f64>,
+    pub ci95_high: Option<f64>,
+}
+
 use crate::tables::layout::{ColumnProblem, table_row};
 
 /// Every value a summary produces may be written: the types say it all.

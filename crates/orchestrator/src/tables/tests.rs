@@ -16,7 +16,9 @@ use serde::de::{Deserializer, IgnoredAny, MapAccess, Visitor};
 use sphmc_solver::heterogeneity::RNG_VERSIONS;
 
 use super::*;
-use crate::results::{SpecimenResult, VARIANT_HETEROGENEOUS, VARIANT_HOMOGENEOUS};
+use crate::ensemble::result::SpecimenResult;
+use crate::tables::metrics::{self, Value};
+use crate::tables::{MetricValues, Status, Variant};
 
 /// A fresh directory under the system's temporary directory, removed on drop.
 struct TempDir(PathBuf);
@@ -69,39 +71,45 @@ fn meta() -> TableMetadata {
 /// A row with every metric present.
 fn full_row(seed: i64) -> SpecimenRow {
     let s = seed as f64;
+    let mut metrics = MetricValues::missing();
+    metrics.set("crack_count", Value::Count(Some(2 + seed % 3)));
+    metrics.set("cracked_particles", Value::Count(Some(400 + seed)));
+    metrics.set("crushed_particles", Value::Count(Some(55)));
+    metrics.set("crushed_volume_m3", Value::Real(Some(55.0 * 1.25e-10)));
+    metrics.set("crushed_mass_kg", Value::Real(Some(1.6e-5 + 1e-8 * s)));
+    metrics.set("failed", Value::Flag(true));
+    metrics.set("failure_time_s", Value::Real(Some(4.0e-4 + 1e-6 * s)));
+    metrics.set("damage_onset_time_s", Value::Real(Some(2.0e-5)));
+    metrics.set("peak_wall_force_n", Value::Real(Some(1.23456789e5 + s)));
+    metrics.set("peak_wall_force_time_s", Value::Real(Some(1.5e-4)));
+    metrics.set(
+        "rebound_velocity_m_per_s",
+        Value::Real(Some(-0.1 * s + 0.3)),
+    );
+    metrics.set("kinetic_energy_j", Value::Real(Some(1.0 / 3.0)));
+    metrics.set("internal_energy_j", Value::Real(Some(0.2)));
+    metrics.set("dissipated_energy_j", Value::Real(Some(0.1 + 0.2)));
+    metrics.set("energy_balance_error", Value::Real(Some(-3.0e-4)));
+    metrics.set("impulse_balance_error", Value::Real(Some(1.0e-3)));
+    metrics.set("fragment_count", Value::Count(Some(3)));
+    metrics.set("largest_fragment_mass_fraction", Value::Real(Some(0.61)));
+    metrics.set("max_damage", Value::Real(Some(1.0)));
+    metrics.set("mean_damage", Value::Real(Some(0.07)));
+    metrics.set("largest_crack_particles", Value::Count(Some(180)));
+    metrics.set("largest_crack_extent_fraction", Value::Real(Some(0.93)));
+    metrics.set("largest_crack_mean_x_m", Value::Real(Some(-1.5e-3)));
+    metrics.set(metrics::TEST_METRIC.column, Value::Count(Some(seed * seed)));
     SpecimenRow {
         seed,
-        variant: VARIANT_HETEROGENEOUS.to_string(),
-        status: "ok".to_string(),
+        variant: Variant::Heterogeneous,
+        status: Status::Ok,
         message: String::new(),
         n_particles: 12_345,
         steps: 40_000 + seed,
         end_time_s: 2.0e-3,
         wall_seconds: 61.25 + 0.1 * s,
         mass_digest: format!("{:016x}", 0x9e37_79b9_7f4a_7c15_u64 ^ seed as u64),
-        crack_count: Some(2 + seed % 3),
-        cracked_particles: Some(400 + seed),
-        crushed_particles: Some(55),
-        crushed_volume_m3: Some(55.0 * 1.25e-10),
-        crushed_mass_kg: Some(1.6e-5 + 1e-8 * s),
-        failed: true,
-        failure_time_s: Some(4.0e-4 + 1e-6 * s),
-        damage_onset_time_s: Some(2.0e-5),
-        peak_wall_force_n: Some(1.23456789e5 + s),
-        peak_wall_force_time_s: Some(1.5e-4),
-        rebound_velocity_m_per_s: Some(-0.1 * s + 0.3),
-        kinetic_energy_j: Some(1.0 / 3.0),
-        internal_energy_j: Some(0.2),
-        dissipated_energy_j: Some(0.1 + 0.2),
-        energy_balance_error: Some(-3.0e-4),
-        impulse_balance_error: Some(1.0e-3),
-        fragment_count: Some(3),
-        largest_fragment_mass_fraction: Some(0.61),
-        max_damage: Some(1.0),
-        mean_damage: Some(0.07),
-        largest_crack_particles: Some(180),
-        largest_crack_extent_fraction: Some(0.93),
-        largest_crack_mean_x_m: Some(-1.5e-3),
+        metrics,
     }
 }
 
@@ -110,22 +118,26 @@ fn full_row(seed: i64) -> SpecimenRow {
 fn specimens() -> Vec<SpecimenRow> {
     let mut rows: Vec<SpecimenRow> = (1..=4).map(full_row).collect();
     let mut baseline = full_row(0);
-    baseline.variant = VARIANT_HOMOGENEOUS.to_string();
+    baseline.variant = Variant::Homogeneous;
     rows.insert(0, baseline);
     let mut censored = full_row(5);
-    censored.failed = false;
-    censored.failure_time_s = None;
-    censored.largest_crack_mean_x_m = None;
+    censored.metrics.set("failed", Value::Flag(false));
+    censored.metrics.set("failure_time_s", Value::Real(None));
+    censored
+        .metrics
+        .set("largest_crack_mean_x_m", Value::Real(None));
     rows.push(censored);
     let mut unstable = full_row(6);
-    unstable.status = "unstable".to_string();
+    unstable.status = Status::Unstable;
     unstable.message = "particle 17 left the domain — h → 0; Δt = 1e-9 s 🚧".to_string();
-    unstable.impulse_balance_error = None;
+    unstable
+        .metrics
+        .set("impulse_balance_error", Value::Real(None));
     rows.push(unstable);
     rows.push(
         SpecimenResult::failed_to_run(
             7,
-            VARIANT_HETEROGENEOUS,
+            Variant::Heterogeneous,
             "set-up failed: \"x\"\n".into(),
             0.5,
         )
@@ -141,7 +153,7 @@ fn series(seeds: &[i64], samples: usize) -> Vec<TimeSeriesRow> {
             let t = k as f64 * 1.0e-5;
             rows.push(TimeSeriesRow {
                 seed,
-                variant: VARIANT_HETEROGENEOUS.to_string(),
+                variant: Variant::Heterogeneous,
                 t_s: t,
                 step: 20 * k as i64,
                 kinetic_energy_j: 7.5 * (1.0 - t / 2.0e-3),
@@ -223,8 +235,11 @@ fn specimens_round_trip_exactly_with_nulls_and_unicode() {
     let dir = TempDir::new("spec-rt");
     let path = dir.path("specimens.parquet");
     let rows = specimens();
-    assert!(rows.iter().any(|r| r.failure_time_s.is_none() && !r.failed));
-    assert!(rows.iter().any(|r| r.crack_count.is_none()));
+    assert!(
+        rows.iter()
+            .any(|r| r.failure_time_s().is_none() && !r.failed())
+    );
+    assert!(rows.iter().any(|r| r.crack_count().is_none()));
     write_specimens(&path, &rows, &meta()).unwrap();
     let (back, back_meta) = read_specimens(&path).unwrap();
     assert_eq!(back, rows);
@@ -290,13 +305,13 @@ fn floats_round_trip_bit_for_bit() {
         .iter()
         .enumerate()
         .map(|(i, &v)| {
-            let mut r = full_row(i as i64);
-            r.failure_time_s = Some(v);
+            let mut r = full_row(i as i64 + 1);
+            r.metrics.set("failure_time_s", Value::Real(Some(v)));
             r.end_time_s = v;
             r
         })
         .collect();
-    spec[0].failure_time_s = None;
+    spec[0].metrics.set("failure_time_s", Value::Real(None));
     let dir = TempDir::new("bits");
     write_timeseries(&dir.path("t.parquet"), &rows, &meta()).unwrap();
     write_specimens(&dir.path("s.parquet"), &spec, &meta()).unwrap();
@@ -314,8 +329,8 @@ fn floats_round_trip_bit_for_bit() {
     for (a, b) in spec.iter().zip(&back_spec) {
         assert_eq!(a.end_time_s.to_bits(), b.end_time_s.to_bits());
         assert_eq!(
-            a.failure_time_s.map(f64::to_bits),
-            b.failure_time_s.map(f64::to_bits)
+            a.failure_time_s().map(f64::to_bits),
+            b.failure_time_s().map(f64::to_bits)
         );
     }
 }
@@ -323,8 +338,10 @@ fn floats_round_trip_bit_for_bit() {
 #[test]
 fn schema_follows_the_struct_fields_in_order() {
     let full = serde_json::to_string(&full_row(1)).unwrap();
-    let empty =
-        serde_json::to_string(&SpecimenResult::failed_to_run(1, "x", "m".into(), 0.0).row).unwrap();
+    let empty = serde_json::to_string(
+        &SpecimenResult::failed_to_run(1, Variant::Heterogeneous, "m".into(), 0.0).row,
+    )
+    .unwrap();
     assert_eq!(
         schema_triples(&specimens_schema()),
         expected_fields(&full, &empty)
@@ -612,16 +629,20 @@ fn bad_rows_or_metadata_are_refused_and_leave_the_old_file() {
         assert_eq!(e.path(), path.as_path());
         e.to_string()
     };
-    for seed in [-1, MAX_SEED + 1, i64::MAX] {
+    for seed in [-1, MAX_SEED as i64 + 1, i64::MAX] {
         let mut rows = good.clone();
         rows[3].seed = seed;
         let text = refused(&rows, &meta());
         assert!(text.contains("column `seed` row 3 has seed"), "{text}");
     }
+    // A baseline must have seed 0, a heterogeneous specimen a seed of at least 1.
     let mut rows = good.clone();
-    rows[2].status = "OK".to_string();
+    rows[2].variant = Variant::Homogeneous;
     let text = refused(&rows, &meta());
-    assert!(text.contains("allowed: ok, unstable, error"), "{text}");
+    assert!(
+        text.contains("the homogeneous baseline has seed 0"),
+        "{text}"
+    );
 
     let mut m = meta();
     m.thresholds = "crack_threshold = 0.9".to_string();
@@ -639,9 +660,9 @@ fn bad_rows_or_metadata_are_refused_and_leave_the_old_file() {
 
     // A seed of exactly 2^53 - 1 is allowed.
     let mut rows = good.clone();
-    rows[1].seed = MAX_SEED;
+    rows[1].seed = MAX_SEED as i64;
     write_specimens(&path, &rows, &meta()).unwrap();
-    assert_eq!(read_specimens(&path).unwrap().0[1].seed, MAX_SEED);
+    assert_eq!(read_specimens(&path).unwrap().0[1].seed, MAX_SEED as i64);
 }
 
 #[test]
@@ -665,7 +686,7 @@ fn writing_replaces_the_file_and_leaves_no_temporary_file() {
 
 #[test]
 fn fields_round_trip_and_rebuild_particles() {
-    use crate::results::{field_rows, particles_from_fields};
+    use crate::tables::{field_rows, particles_from_fields};
     use sphmc_solver::Vec3;
     let x: Vec<Vec3> = (0..50)
         .map(|i| Vec3::new(i as f64 * 1e-3, 0.0, 0.5e-3))
@@ -687,4 +708,25 @@ fn fields_round_trip_and_rebuild_particles() {
     assert_eq!(q.d_ductile, p.d_ductile);
     assert_eq!(q.eroded, p.eroded);
     assert_eq!(q.x0, p.x0);
+}
+
+/// The registry's test-only metric, named nowhere but in the registry, is a column of the
+/// specimens table (Int64, nullable, last) with its documentation, and round-trips.
+#[test]
+fn a_metric_added_to_the_registry_alone_is_a_column() {
+    let schema = specimens_schema();
+    let last = schema.fields().last().unwrap();
+    assert_eq!(last.name(), metrics::TEST_METRIC.column);
+    assert_eq!(last.data_type(), &DataType::Int64);
+    assert!(last.is_nullable());
+    let qualified = format!("specimens.{}", metrics::TEST_METRIC.column);
+    assert!(column_docs().iter().any(|(q, ty, doc)| *q == qualified
+        && *ty == "Int64, nullable"
+        && *doc == metrics::TEST_METRIC.doc));
+    let dir = TempDir::new("test-metric");
+    let path = dir.path("specimens.parquet");
+    let rows = vec![full_row(3)];
+    write_specimens(&path, &rows, &meta()).unwrap();
+    let (back, _) = read_specimens(&path).unwrap();
+    assert_eq!(back[0].metrics.count(metrics::TEST_METRIC.column), Some(9));
 }

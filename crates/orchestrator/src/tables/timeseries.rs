@@ -1,8 +1,55 @@
 //! The layout of `timeseries.parquet`: one row per specimen and output time
 //! ([`TimeSeriesRow`]).
 
-use crate::results::TimeSeriesRow;
+use serde::{Deserialize, Serialize};
+use sphmc_solver::run::TimeSample;
+
+use crate::tables::status::Variant;
+
 use crate::tables::layout::{ColumnProblem, check_seed, table_row};
+
+/// One row of `timeseries.parquet`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TimeSeriesRow {
+    pub seed: i64,
+    pub variant: Variant,
+    pub t_s: f64,
+    pub step: i64,
+    pub kinetic_energy_j: f64,
+    pub internal_energy_j: f64,
+    pub dissipated_energy_j: f64,
+    pub energy_balance_error: f64,
+    pub wall_force_n: f64,
+    pub com_velocity_z_m_per_s: f64,
+    pub cracked_particles: i64,
+    pub crushed_particles: i64,
+    pub crack_count: i64,
+    pub through_crack: bool,
+    pub max_damage: f64,
+}
+
+impl TimeSeriesRow {
+    /// Samples are only taken of valid (finite) states, so every value is finite.
+    pub fn from_sample(seed: i64, variant: Variant, s: &TimeSample) -> TimeSeriesRow {
+        TimeSeriesRow {
+            seed,
+            variant,
+            t_s: s.t_s,
+            step: s.step as i64,
+            kinetic_energy_j: s.kinetic_energy_j,
+            internal_energy_j: s.internal_energy_j,
+            dissipated_energy_j: s.dissipated_energy_j,
+            energy_balance_error: s.energy_balance_error,
+            wall_force_n: s.wall_force_n,
+            com_velocity_z_m_per_s: s.com_velocity_z_m_per_s,
+            cracked_particles: s.cracked_particles as i64,
+            crushed_particles: s.crushed_particles as i64,
+            crack_count: s.crack_count as i64,
+            through_crack: s.through_crack,
+            max_damage: s.max_damage,
+        }
+    }
+}
 
 /// Seeds in range in every row.
 fn check(rows: &[TimeSeriesRow]) -> Result<(), ColumnProblem> {
@@ -13,7 +60,7 @@ fn check(rows: &[TimeSeriesRow]) -> Result<(), ColumnProblem> {
 
 table_row!(TimeSeriesRow, "timeseries", check = check, {
     seed: i64 = "Specimen seed (joins specimens.seed).",
-    variant: String = "\"homogeneous\" or \"heterogeneous\" (as in specimens.variant).",
+    variant: Variant = "\"homogeneous\" or \"heterogeneous\" (as in specimens.variant).",
     t_s: f64 = "Output time, s.",
     step: i64 = "Time step at the output time.",
     kinetic_energy_j: f64 = "Kinetic energy, J.",

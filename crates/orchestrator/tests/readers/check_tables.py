@@ -27,7 +27,7 @@ META_KEYS = (
     "sphmc.thresholds",
     "sphmc.rng",
 )
-# Written down independently of the Rust schema (design.md §5, the task's schema).
+# Written down independently of the Rust schema (docs/tables.md §1, the task's schema).
 FIXED_TYPES = {
     "specimens": {
         "seed": ("Int64", False),

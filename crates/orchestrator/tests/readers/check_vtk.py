@@ -9,7 +9,7 @@ spacing, the prefix, the snapshot times and the single-file name), `single.vtu` 
 
 The expected field values are not read from any file: they are recomputed here from the same
 closed-form formulas of the creation index k and the lattice position that the Rust test uses
-(see `expected_fields`), on a lattice rebuilt here from design.md §2. Keep the two in step.
+(see `expected_fields`), on a lattice rebuilt here from docs/validation.md §1.2. Keep the two in step.
 
 Readers:
   1. meshio (required): points, VERTEX cells, every point-data array and its components.
@@ -70,7 +70,7 @@ def check(ok, message):
 
 
 def paper_disc(dx):
-    """Lattice centres of design.md §2: z outermost, then y, then x; kept inside r = 20 dx."""
+    """Lattice centres of docs/validation.md §1.2: z outermost, then y, then x; kept inside r = 20 dx."""
     r = 20.0 * dx
     pts = []
     for k in range(-20, 20):

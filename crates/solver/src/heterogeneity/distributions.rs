@@ -8,7 +8,7 @@
 //! Why inversion and why `libm`: one generator output per particle makes the stream layout
 //! trivial (particle j uses output j), and `libm` is a pure-Rust port of musl's maths, so
 //! the bits are the same on every platform and in every build, whatever features other
-//! crates turn on (shared/docs/ensembles-and-ecosystem.md §2.3 measured 4–6 % of rand_distr's
+//! crates turn on (docs/heterogeneity.md §5 measured 4–6 % of rand_distr's
 //! lognormal and Weibull draws changing by 1 ulp with `num-traits/std`).
 
 use super::normal::{std_normal_cdf, std_normal_quantile};

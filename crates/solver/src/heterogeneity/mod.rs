@@ -1,5 +1,5 @@
 //! Seeded per-particle mass fields: the numerical heterogeneity of the paper's section 4
-//! (shared/docs/design.md §3).
+//! (docs/heterogeneity.md §1).
 //!
 //! The regular lattice keeps its positions, its equal volumes `V0 = dx³` and its equal
 //! smoothing lengths; only the masses change. Each particle draws a weight `w_j ≥ 0` from the
@@ -14,7 +14,7 @@
 //! Parameters are relative to the mean particle mass, so every law's weight has mean 1
 //! (where truncation or clamping moves the mean, the normalisation above removes it).
 //!
-//! Reproducibility (design.md §6): a specimen's masses are a pure function of
+//! Reproducibility (docs/heterogeneity.md §4): a specimen's masses are a pure function of
 //! (`Heterogeneity`, lattice, ensemble seed, specimen seed); the draws are serial, in a fixed
 //! order, and every transform is explicit `libm` arithmetic, so the bits are the same on any
 //! number of threads, on every platform, in every build. [`mass_digest`] fingerprints the
@@ -125,7 +125,7 @@ impl fmt::Display for HeterogeneityError {
 
 impl std::error::Error for HeterogeneityError {}
 
-/// What the mass bits depend on, for the tables' metadata (design.md §5). The crate versions
+/// What the mass bits depend on, for the tables' metadata (docs/tables.md §3). The crate versions
 /// equal the `=` pins of the root Cargo.toml (checked by a test). `mass_algorithm` changes
 /// whenever any transform in this module changes the bits (the golden digest tests fail
 /// first).

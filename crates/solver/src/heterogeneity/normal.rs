@@ -5,7 +5,7 @@
 //! and every operation is either exactly rounded (+, −, ×, ÷, sqrt) or a pure-Rust `libm`
 //! function, so the same seed gives the same bits on every platform and in every build
 //! (rand_distr's float maths depends on whether some crate enables `num-traits/std`:
-//! shared/docs/ensembles-and-ecosystem.md §2.3).
+//! docs/heterogeneity.md §5).
 
 /// Φ(x) = ½·erfc(−x/√2), the standard normal CDF; accurate to a few ulp in both tails
 /// because erfc is used directly (no 1 − erf cancellation).

@@ -97,14 +97,14 @@ mod tests {
     #[test]
     fn moduli_conversions_roundtrip() {
         // Paper Table 1: G = 12.92 GPa, K = 14.15 GPa imply ν = 0.150 and E = 29.72 GPa
-        // (shared/docs/cscm.md §6.5).
+        // (docs/cscm.md §6.5).
         let m = Elastic::from_bulk_shear(2400.0, 14.15e9, 12.92e9);
         assert!((m.poisson() - 0.1500).abs() < 5e-4);
         assert!((m.young() - 29.716e9).abs() < 0.01e9);
         let back = Elastic::from_young_poisson(2400.0, m.young(), m.poisson());
         assert!((back.bulk - m.bulk).abs() < 1e-3);
         assert!((back.shear - m.shear).abs() < 1e-3);
-        // Longitudinal wave speed 3616 m/s (shared/docs/peers-and-validation.md §1).
+        // Longitudinal wave speed 3616 m/s (docs/validation.md §1).
         assert!((m.wave_speed(2400.0) - 3616.0).abs() < 1.0);
     }
 

@@ -1,6 +1,6 @@
 //! CSCM damage: brittle (cracking) and ductile (crushing) damage, their energy-type drivers and
 //! thresholds, fracture-energy regularisation with the characteristic length L, and the
-//! recovery of brittle damage in compression (shared/docs/cscm.md §4).
+//! recovery of brittle damage in compression (docs/cscm.md §4).
 //!
 //! Choices made here where the spec is tagged \[R\] (recalled, not verified) — each is tested:
 //! * brittle damage accumulates only while the pressure of the undamaged stress is tensile
@@ -307,7 +307,7 @@ mod tests {
 
     #[test]
     fn brittle_damage_curve_matches_t13() {
-        // T13 (shared/docs/cscm.md §7), D = 0.1, d_max = 1.
+        // T13 (docs/cscm.md §7), D = 0.1, d_max = 1.
         let want = [
             (0.5, 0.371),
             (1.0, 0.610),

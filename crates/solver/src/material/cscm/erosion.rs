@@ -1,4 +1,4 @@
-//! Erosion (LS-DYNA ERODE, shared/docs/cscm.md §4.6 \[V\]).
+//! Erosion (LS-DYNA ERODE, docs/cscm.md §4.6 \[V\]).
 //!
 //! ERODE < 1: never. ERODE ≥ 1: a point erodes when its damage `max(d_b, d_d)` exceeds 0.99
 //! and its maximum principal strain exceeds `ERODE − 1` (the keyword text prints "1.−ERODE";

@@ -1,5 +1,5 @@
 //! Continuous Surface Cap Model for concrete (LS-DYNA *MAT_159 / *MAT_CSCM_CONCRETE),
-//! Y. D. Murray, FHWA-HRT-05-062 (2007), as specified in shared/docs/cscm.md.
+//! Y. D. Murray, FHWA-HRT-05-062 (2007), as specified in docs/cscm.md.
 //!
 //! One material point, per step:
 //! 1. rotate the tensorial history (undamaged stress, total strain) by the spin increment;
@@ -32,7 +32,7 @@ use self::damage::{
     DuctileTable, EnergyInterpolation, ReferencePath, applied_damage, brittle_softening,
     damage_shape, ductile_dmax, pmod_factor, tau_brittle, tau_ductile,
 };
-use self::plasticity::{CapLaw, PlasticPoint, Plasticity};
+use self::plasticity::{PlasticPoint, Plasticity};
 use self::rate::{RateModel, effective_strain_rate, gamma};
 use self::surfaces::{Surfaces, bisect};
 use super::driver::{self, DriverInput, PathKind, Probe};
@@ -99,38 +99,6 @@ pub struct Cscm {
     ductile_on: bool,
 }
 
-/// The plasticity of a parameter set.
-pub(crate) fn plasticity_of(p: &CscmParams) -> Plasticity {
-    Plasticity {
-        surf: Surfaces::new(p),
-        law: CapLaw {
-            x0: p.x0,
-            w: p.w,
-            d1: p.d1,
-            d2: p.d2,
-        },
-        k: p.k,
-        g: p.g,
-        retract: p.cap_retraction,
-        incre: p.incre,
-    }
-}
-
-/// The rate model of a parameter set.
-pub(crate) fn rate_of(p: &CscmParams) -> RateModel {
-    RateModel {
-        eta0c: p.eta0c,
-        nc: p.nc,
-        eta0t: p.eta0t,
-        nt: p.nt,
-        srate: p.srate,
-        overc: p.overc,
-        overt: p.overt,
-        pwrc: p.pwrc,
-        pwrt: p.pwrt,
-    }
-}
-
 impl CscmInput {
     /// Resolve the input into a ready material: generate and override the parameters,
     /// validate them, and calibrate the softening laws for the characteristic length
@@ -153,7 +121,7 @@ const REF_STEPS: usize = 2000;
 impl Cscm {
     /// Build the model from a validated parameter set (see [`CscmInput::resolve`]).
     pub fn from_params(p: CscmParams) -> Result<Cscm, ParamError> {
-        let plast = plasticity_of(&p);
+        let plast = Plasticity::from_params(&p);
         let sqrt_e = p.young().sqrt();
         let surf = plast.surf;
         // Uniaxial tensile strength: f(σ = t e_x ⊗ e_x) = 0 for 0 < t < −I1_cut.
@@ -162,7 +130,7 @@ impl Cscm {
         });
         let c_t = brittle_softening(p.characteristic_length, ft, p.young(), p.d, p.gft);
         let mut m = Cscm {
-            rate: rate_of(&p),
+            rate: RateModel::from_params(&p),
             energy: EnergyInterpolation {
                 gft: p.gft,
                 gfc: p.gfc,

@@ -3,9 +3,15 @@
 //! table.
 //!
 //! Everything here is SI (Pa, m, kg/m³, J/m², s). The FHWA fits are written with f'c in MPa
-//! and give MPa-based values; `build` converts them once (shared/docs/cscm.md
-//! §0, §6.1). Each generated value carries its source so that `sphmc material --params` can
+//! and give MPa-based values; the generation converts them once (docs/cscm.md §0, §6.1). Each
+//! generated value carries its source so that `sphmc material --params` and `sphmc check` can
 //! print where a number came from.
+//!
+//! Every generated parameter is declared once, in the `cscm_parameters!` table below, with
+//! its unit, its admissible values, its default (a fit in f'c, a rule, or a constant) and the
+//! source of that default. The override struct [`CscmOverrides`], the resolved
+//! [`CscmParams`], the per-field override validation and the printable rows are all generated
+//! from that table.
 
 use serde::{Deserialize, Serialize};
 
@@ -15,7 +21,7 @@ const MPA: f64 = 1.0e6;
 const PSI_PER_MPA: f64 = 145.0377;
 
 /// Lower end of the f'c range for which the built-in fits are stated valid, Pa
-/// (FHWA-HRT-05-062 ch. 3, "20 to 58 MPa"; shared/docs/cscm.md §0 \[V\]).
+/// (FHWA-HRT-05-062 ch. 3, "20 to 58 MPa"; docs/cscm.md §0 \[V\]).
 pub const FC_MIN: f64 = 20.0e6;
 /// Upper end of that range, Pa.
 pub const FC_MAX: f64 = 58.0e6;
@@ -25,123 +31,315 @@ pub const DAGG_MIN: f64 = 0.008;
 /// Upper end of the MC90 aggregate-size table, m.
 pub const DAGG_MAX: f64 = 0.032;
 
-/// Every generated CSCM parameter as an optional override, SI units, with LS-DYNA-like
-/// lower-case names (shared/docs/cscm.md §8). A field left out keeps the generated value.
+/// `P(f'c) = A f'c² + B f'c + C` with f'c in MPa: the form of every default fit
+/// (docs/cscm.md §6.1).
+#[inline]
+pub fn fit(fc_mpa: f64, a: f64, b: f64, c: f64) -> f64 {
+    a * fc_mpa * fc_mpa + b * fc_mpa + c
+}
+
+/// Young's modulus of the built-in calibration, Pa:
+/// `E = 0.85 · 21.5 GPa · (f'c / 10 MPa)^{1/3}` — CEB-FIP MC90's reduced modulus 0.85·E_ci
+/// with f_cm taken equal to f'c (docs/cscm.md §6.2 \[D\]; it reproduces Table 1's G and K to
+/// 0.1 %).
+pub fn young_modulus(fc: f64) -> f64 {
+    0.85 * 21.5e9 * (fc / 10.0e6).cbrt()
+}
+
+/// Poisson's ratio of the built-in calibration (§6.2, implied exactly by Table 1's G and K).
+pub const POISSON: f64 = 0.15;
+
+/// Default tensile fracture energy GFT, J/m²: the CEB-FIP Model Code 1990 rule
+/// `G_F = G_F0(d_max) · (f_cm / 10 MPa)^0.7`, with the base value fitted through the MC90
+/// table (0.025 / 0.030 / 0.058 N/mm for 8 / 16 / 32 mm) as
+/// `G_F0 = 0.0469 d² − 0.5 d + 26` N/m (d in mm), and f_cm taken = f'c as in the modulus rule.
 ///
-/// `nh`/`ch` (kinematic pre-peak hardening) are not supported: *MAT_CSCM_CONCRETE runs without
-/// them and the spec (§2.6) does not fix their evolution law; an input that sets them is
-/// rejected as an unknown field.
-#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct CscmOverrides {
-    /// Shear modulus G, Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub g: Option<f64>,
-    /// Bulk modulus K, Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub k: Option<f64>,
-    /// TXC shear surface constant α, Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub alpha: Option<f64>,
-    /// TXC linear term θ (dimensionless).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub theta: Option<f64>,
-    /// TXC exponential amplitude λ, Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub lamda: Option<f64>,
-    /// TXC exponential rate β, 1/Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub beta: Option<f64>,
+/// LS-DYNA's own DAGG fit was not found (docs/cscm.md §6.3, §9.1): this is the
+/// best-documented alternative, not confirmed to be LS-DYNA's. For 43.1 MPa it gives
+/// 69.5 J/m² at 8 mm and 93.0 J/m² at 19 mm; the paper's Table 1 value (83.25 J/m²) must be
+/// set as an override.
+pub fn mc90_fracture_energy(fc: f64, aggregate_size: f64) -> f64 {
+    let d_mm = aggregate_size * 1e3;
+    let gf0 = 0.0469 * d_mm * d_mm - 0.5 * d_mm + 26.0;
+    gf0 * (fc / 10.0e6).powf(0.7)
+}
+
+/// Default INCRE: one tenth of the uniaxial yield strain f'c/E.
+///
+/// LS-DYNA sets its default from the shear strength and stiffness by a formula not found in
+/// the text consulted (docs/cscm.md §3.2, §9.4). This is our choice; the integration test
+/// `incre_halving_does_not_change_the_response` confirms that halving it changes the
+/// single-point response by less than 0.5 % (numbers in that test).
+pub fn default_incre(fc: f64, young: f64) -> f64 {
+    0.1 * fc / young
+}
+
+/// The values a generated parameter may take, besides being finite.
+#[derive(Clone, Copy, Debug)]
+enum Admissible {
+    /// `v > 0`.
+    Positive,
+    /// `v >= 0`.
+    NonNegative,
+    /// `lo <= v <= hi`.
+    Closed(f64, f64),
+    /// `lo < v < hi`.
+    Open(f64, f64),
+}
+
+use Admissible::{Closed, NonNegative, Open, Positive};
+
+impl Admissible {
+    fn admits(self, v: f64) -> bool {
+        match self {
+            Positive => v > 0.0,
+            NonNegative => v >= 0.0,
+            Closed(lo, hi) => (lo..=hi).contains(&v),
+            Open(lo, hi) => v > lo && v < hi,
+        }
+    }
+
+    /// The rule as the error message states it, with the unit unless dimensionless:
+    /// `must be > 0 Pa`, `must be >= 0`, `must be in [0, 1.5]`, `must be in (0, 1)`.
+    fn describe(self, unit: &str) -> String {
+        let rule = match self {
+            Positive => "must be > 0".to_string(),
+            NonNegative => "must be >= 0".to_string(),
+            Closed(lo, hi) => format!("must be in [{lo}, {hi}]"),
+            Open(lo, hi) => format!("must be in ({lo}, {hi})"),
+        };
+        if unit == "-" {
+            rule
+        } else {
+            format!("{rule} {unit}")
+        }
+    }
+}
+
+/// Sources of the generated defaults, as the rows print them.
+const FIT: &str = "f'c fit (FHWA REV_1 set, cscm.md 6.1)";
+const MOD: &str = "CEB-FIP E=0.85*21.5GPa*(f'c/10MPa)^(1/3), nu=0.15 (cscm.md 6.2)";
+const DEF: &str = "LS-DYNA default (cscm.md 6.1)";
+const RATE: &str = "f'c fit, argument in psi (cscm.md 5.3; our reading)";
+
+/// Generates, from one table of the CSCM parameters, everything that lists them:
+///
+/// - [`CscmOverrides`]: one `Option<f64>` per parameter, serde name = the parameter's name,
+///   unknown keys rejected;
+/// - [`CscmParams`]: the resolved set, the table's parameters between the input fields that
+///   precede and follow them;
+/// - `generate`: resolves the table in its order — the override if given, else the default —
+///   checks each value (finite and admissible, the error naming `overrides.<name>`) and
+///   records its row (name, value, unit, source: `override` or the declared one);
+/// - `GENERATED` (tests only): the names, in table order.
+///
+/// The table starts with the names the defaults may use, `fits(fc, dagg) { let x = ...; }`:
+/// f'c (Pa), the maximum aggregate size (m) and values derived from them. Then one entry per
+/// parameter, in keyword-card order:
+///
+/// ```text
+/// /// Doc comment (both structs).
+/// name: "unit", admissible values, default = expression, source = expression;
+/// ```
+///
+/// A default may use the parameters declared above it, as resolved (override included).
+macro_rules! cscm_parameters {
+    (
+        fits($fc:ident, $dagg:ident) {
+            $(let $var:ident = $val:expr;)*
+        }
+        $(
+            $(#[doc = $doc:literal])*
+            $name:ident: $unit:literal, $rule:expr, default = $default:expr, source = $source:expr;
+        )*
+    ) => {
+        /// Every generated CSCM parameter as an optional override, SI units, with LS-DYNA-like
+        /// lower-case names (docs/cscm.md §8). A field left out keeps the generated value.
+        ///
+        /// `nh`/`ch` (kinematic pre-peak hardening) are not supported: *MAT_CSCM_CONCRETE runs
+        /// without them and the spec (§2.6) does not fix their evolution law; an input that
+        /// sets them is rejected as an unknown field.
+        #[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+        #[serde(deny_unknown_fields, default)]
+        pub struct CscmOverrides {
+            $(
+                $(#[doc = $doc])*
+                #[doc = concat!("\n\nUnit `", $unit, "`; default `", stringify!($default), "`.")]
+                #[serde(skip_serializing_if = "Option::is_none")]
+                pub $name: Option<f64>,
+            )*
+        }
+
+        /// The resolved CSCM parameter set, SI. Produced by [`CscmInput::resolve`]
+        /// (see `cscm/mod.rs`); every field is validated.
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct CscmParams {
+            /// Reference density, kg/m³.
+            pub density: f64,
+            /// f'c, Pa.
+            pub fc: f64,
+            /// Maximum aggregate size, m.
+            pub aggregate_size: f64,
+            $(
+                $(#[doc = $doc])*
+                #[doc = concat!("\n\nUnit `", $unit, "`.")]
+                pub $name: f64,
+            )*
+            /// IRATE = 1.
+            pub rate_effects: bool,
+            /// ERODE.
+            pub erode: f64,
+            /// RECOV.
+            pub recov: f64,
+            /// ITRETRC = 1.
+            pub cap_retraction: bool,
+            /// PRED.
+            pub pre_damage: f64,
+            /// Characteristic length L, m.
+            pub characteristic_length: f64,
+            /// Printable rows, in keyword-card order, with sources.
+            pub rows: Vec<ParamRow>,
+        }
+
+        /// Resolve and check the table's parameters in order, appending their rows to
+        /// `rows`, and assemble the parameter set (cross-field conditions not yet checked).
+        fn generate(
+            given: &Given,
+            o: &CscmOverrides,
+            mut rows: Vec<ParamRow>,
+        ) -> Result<CscmParams, ParamError> {
+            let $fc = given.fc;
+            let $dagg = given.aggregate_size;
+            $(let $var = $val;)*
+            $(
+                let $name = take(
+                    &mut rows,
+                    stringify!($name),
+                    $unit,
+                    $rule,
+                    pick(o.$name, $default, $source),
+                )?;
+            )*
+            Ok(CscmParams {
+                density: given.density,
+                fc: $fc,
+                aggregate_size: $dagg,
+                $($name,)*
+                rate_effects: given.rate_effects,
+                erode: given.erode,
+                recov: given.recov,
+                cap_retraction: given.cap_retraction,
+                pre_damage: given.pre_damage,
+                characteristic_length: given.characteristic_length,
+                rows,
+            })
+        }
+
+        /// The generated parameters' names, in table order.
+        #[cfg(test)]
+        const GENERATED: &[&str] = &[$(stringify!($name)),*];
+    };
+}
+
+cscm_parameters! {
+    fits(fc, dagg) {
+        // f'c in MPa, the argument of the FHWA fits, and in psi, that of the rate fits.
+        let f = fc / MPA;
+        let fpsi = f * PSI_PER_MPA;
+    }
+
+    /// Shear modulus G.
+    g: "Pa", Positive,
+        default = young_modulus(fc) / (2.0 * (1.0 + POISSON)), source = MOD;
+    /// Bulk modulus K.
+    k: "Pa", Positive,
+        default = young_modulus(fc) / (3.0 * (1.0 - 2.0 * POISSON)), source = MOD;
+    /// TXC shear surface constant α.
+    alpha: "Pa", Positive,
+        default = fit(f, -0.003, 0.3169747, 7.7047) * MPA, source = FIT;
+    /// TXC linear term θ.
+    theta: "-", NonNegative,
+        default = fit(f, 1.3216e-05, 2.3548e-03, 0.2140058), source = FIT;
+    /// TXC exponential amplitude λ.
+    lamda: "Pa", NonNegative, default = 10.5 * MPA, source = FIT;
+    /// TXC exponential rate β.
+    beta: "1/Pa", NonNegative, default = 1.929e-02 / MPA, source = FIT;
     /// TOR/TXC ratio constant α1.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub alpha1: Option<f64>,
-    /// TOR/TXC linear term θ1, 1/Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub theta1: Option<f64>,
+    alpha1: "-", Closed(0.0, 1.5), default = 0.74735, source = FIT;
+    /// TOR/TXC linear term θ1.
+    theta1: "1/Pa", NonNegative,
+        default = fit(f, -4.0856e-07, -1.2132e-06, 1.5593e-03) / MPA, source = FIT;
     /// TOR/TXC exponential amplitude λ1.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub lamda1: Option<f64>,
-    /// TOR/TXC exponential rate β1, 1/Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub beta1: Option<f64>,
+    lamda1: "-", Closed(0.0, 1.5), default = 0.17, source = FIT;
+    /// TOR/TXC exponential rate β1.
+    beta1: "1/Pa", NonNegative,
+        default = fit(f, -1.9972e-05, 2.2655e-04, 8.1748e-02) / MPA, source = FIT;
     /// TXE/TXC ratio constant α2.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub alpha2: Option<f64>,
-    /// TXE/TXC linear term θ2, 1/Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub theta2: Option<f64>,
+    alpha2: "-", Closed(0.0, 1.5), default = 0.66, source = FIT;
+    /// TXE/TXC linear term θ2.
+    theta2: "1/Pa", NonNegative,
+        default = fit(f, -4.8697e-07, -1.8883e-06, 1.8822e-03) / MPA, source = FIT;
     /// TXE/TXC exponential amplitude λ2.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub lamda2: Option<f64>,
-    /// TXE/TXC exponential rate β2, 1/Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub beta2: Option<f64>,
+    lamda2: "-", Closed(0.0, 1.5), default = 0.16, source = FIT;
+    /// TXE/TXC exponential rate β2.
+    beta2: "1/Pa", NonNegative,
+        default = fit(f, -1.9972e-05, 2.2655e-04, 8.2748e-02) / MPA, source = FIT;
     /// Cap aspect ratio R.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub r: Option<f64>,
-    /// Initial cap position on the I1 axis X0 (keyword XD), Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub x0: Option<f64>,
+    r: "-", Positive, default = 5.0, source = FIT;
+    /// Initial cap position on the I1 axis X0 (keyword XD).
+    x0: "Pa", Positive,
+        default = fit(f, 8.769178e-03, -7.3302306e-02, 84.85) * MPA, source = FIT;
     /// Maximum plastic volume compaction W.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub w: Option<f64>,
-    /// Linear hardening-law coefficient D1, 1/Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub d1: Option<f64>,
-    /// Quadratic hardening-law coefficient D2, 1/Pa².
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub d2: Option<f64>,
+    w: "-", Open(0.0, 1.0), default = 0.05, source = FIT;
+    /// Linear hardening-law coefficient D1.
+    d1: "1/Pa", NonNegative, default = 2.5e-04 / MPA, source = FIT;
+    /// Quadratic hardening-law coefficient D2.
+    d2: "1/Pa^2", NonNegative, default = 3.49e-07 / (MPA * MPA), source = FIT;
     /// Ductile damage shape B.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub b: Option<f64>,
+    b: "-", Positive, default = 100.0, source = DEF;
     /// Brittle damage shape D.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub d: Option<f64>,
-    /// Fracture energy in uniaxial tension, J/m².
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub gft: Option<f64>,
-    /// Fracture energy in uniaxial compression, J/m².
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub gfc: Option<f64>,
-    /// Fracture energy in pure shear, J/m².
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub gfs: Option<f64>,
+    d: "-", Positive, default = 0.1, source = DEF;
+    /// Fracture energy in uniaxial tension.
+    gft: "J/m^2", Positive,
+        default = mc90_fracture_energy(fc, dagg),
+        source = format!(
+            "CEB-FIP MC90 rule, d_max = {:.1} mm (cscm.md 6.3; not LS-DYNA's confirmed fit)",
+            dagg * 1e3
+        );
+    /// Fracture energy in uniaxial compression.
+    gfc: "J/m^2", Positive, default = 100.0 * gft, source = "100*GFT (cscm.md 6.1)";
+    /// Fracture energy in pure shear.
+    gfs: "J/m^2", Positive, default = gft, source = "GFT (cscm.md 6.1)";
     /// Shear-to-compression transition power.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub pwrc: Option<f64>,
+    pwrc: "-", NonNegative, default = 5.0, source = DEF;
     /// Shear-to-tension transition power.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub pwrt: Option<f64>,
+    pwrt: "-", NonNegative, default = 1.0, source = DEF;
     /// Moderate-pressure softening modifier.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub pmod: Option<f64>,
-    /// Compressive fluidity coefficient η0c, s (s^(1−nc) strictly).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub eta0c: Option<f64>,
+    pmod: "-", NonNegative, default = 0.0, source = DEF;
+    /// Compressive fluidity coefficient η0c (s^(1−nc) strictly).
+    eta0c: "s", NonNegative,
+        default = fit(fpsi, 1.2772337e-11, -1.0613722e-07, 3.203497e-04), source = RATE;
     /// Compressive rate exponent nc.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub nc: Option<f64>,
-    /// Tensile fluidity coefficient η0t, s.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub eta0t: Option<f64>,
+    nc: "-", Closed(0.0, 1.0), default = 0.78, source = DEF;
+    /// Tensile fluidity coefficient η0t.
+    eta0t: "s", NonNegative,
+        default = fit(fpsi, 8.0614774e-13, -9.77736719e-10, 5.0752351e-05), source = RATE;
     /// Tensile rate exponent nt.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub nt: Option<f64>,
-    /// Compressive overstress limit, Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub overc: Option<f64>,
-    /// Tensile overstress limit, Pa.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub overt: Option<f64>,
+    nt: "-", Closed(0.0, 1.0), default = 0.48, source = DEF;
+    /// Compressive overstress limit.
+    overc: "Pa", Positive,
+        default = fit(f, 1.309663e-02, -0.3927659, 21.45) * MPA, source = FIT;
+    /// Tensile overstress limit (the same fit as OVERC).
+    overt: "Pa", Positive,
+        default = fit(f, 1.309663e-02, -0.3927659, 21.45) * MPA, source = FIT;
     /// Ratio of shear to tensile fluidity.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub srate: Option<f64>,
+    srate: "-", NonNegative, default = 1.0, source = DEF;
     /// Power of the rate increase of the fracture energies.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub repow: Option<f64>,
-    /// Maximum strain increment per sub-increment (INCRE).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub incre: Option<f64>,
+    repow: "-", NonNegative, default = 1.0, source = DEF;
+    /// Maximum strain increment per sub-increment (INCRE), from the resolved K and G.
+    incre: "-", Positive,
+        default = default_incre(fc, 9.0 * k * g / (3.0 * k + g)),
+        source = "0.1*f'c/E (our choice, cscm.md 3.2)";
 }
 
 fn default_density() -> f64 {
@@ -209,9 +407,11 @@ impl CscmInput {
         }
     }
 
-    /// The paper's concrete (Table 1 of reference/randomized-failure-sph-paper.txt):
+    /// The paper's concrete (Table 1 of Hušek, Hokeš, Kala & Král,
+    /// "A Simple Solution for Randomized Failure Modeling with the SPH Method"
+    /// (docs/README.md §1)):
     /// ρ = 2400 kg/m³, f'c = 43.1 MPa, aggregate 8 mm, G_F = 83.25 J/m² (set as the GFT
-    /// override because the MC90 rule with 8 mm gives 69.5 J/m², shared/docs/cscm.md §6.5).
+    /// override because the MC90 rule with 8 mm gives 69.5 J/m², docs/cscm.md §6.5).
     pub fn paper() -> Self {
         let mut input = CscmInput::new(43.1e6);
         input.aggregate_size = 0.008;
@@ -267,134 +467,14 @@ pub struct ParamRow {
     pub source: String,
 }
 
-/// The resolved CSCM parameter set, SI. Produced by [`CscmInput::resolve`]
-/// (see `cscm/mod.rs`); every field is validated.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CscmParams {
-    /// Reference density, kg/m³.
-    pub density: f64,
-    /// f'c, Pa.
-    pub fc: f64,
-    /// Maximum aggregate size, m.
-    pub aggregate_size: f64,
-    /// Shear modulus G, Pa.
-    pub g: f64,
-    /// Bulk modulus K, Pa.
-    pub k: f64,
-    /// TXC shear surface α (Pa), θ (–), λ (Pa), β (1/Pa).
-    pub alpha: f64,
-    pub theta: f64,
-    pub lamda: f64,
-    pub beta: f64,
-    /// TOR/TXC ratio Q1 constants α1 (–), θ1 (1/Pa), λ1 (–), β1 (1/Pa).
-    pub alpha1: f64,
-    pub theta1: f64,
-    pub lamda1: f64,
-    pub beta1: f64,
-    /// TXE/TXC ratio Q2 constants α2 (–), θ2 (1/Pa), λ2 (–), β2 (1/Pa).
-    pub alpha2: f64,
-    pub theta2: f64,
-    pub lamda2: f64,
-    pub beta2: f64,
-    /// Cap aspect ratio R (–).
-    pub r: f64,
-    /// Initial cap position X0, Pa.
-    pub x0: f64,
-    /// Maximum plastic volume compaction W (–).
-    pub w: f64,
-    /// Hardening-law coefficients D1 (1/Pa), D2 (1/Pa²).
-    pub d1: f64,
-    pub d2: f64,
-    /// Damage shapes B (ductile) and D (brittle).
-    pub b: f64,
-    pub d: f64,
-    /// Fracture energies GFT, GFC, GFS, J/m².
-    pub gft: f64,
-    pub gfc: f64,
-    pub gfs: f64,
-    /// Transition powers PWRC, PWRT and the moderate-pressure softening modifier PMOD.
-    pub pwrc: f64,
-    pub pwrt: f64,
-    pub pmod: f64,
-    /// Fluidity coefficients η0c, η0t (s) and rate exponents nc, nt.
-    pub eta0c: f64,
-    pub nc: f64,
-    pub eta0t: f64,
-    pub nt: f64,
-    /// Overstress limits, Pa.
-    pub overc: f64,
-    pub overt: f64,
-    /// Shear/tension fluidity ratio and fracture-energy rate power.
-    pub srate: f64,
-    pub repow: f64,
-    /// Maximum strain increment per sub-increment (INCRE).
-    pub incre: f64,
-    /// IRATE = 1.
-    pub rate_effects: bool,
-    /// ERODE.
-    pub erode: f64,
-    /// RECOV.
-    pub recov: f64,
-    /// ITRETRC = 1.
-    pub cap_retraction: bool,
-    /// PRED.
-    pub pre_damage: f64,
-    /// Characteristic length L, m.
-    pub characteristic_length: f64,
-    /// Printable rows, in keyword-card order, with sources.
-    pub rows: Vec<ParamRow>,
-}
-
-/// `P(f'c) = A f'c² + B f'c + C` with f'c in MPa: the form of every default fit
-/// (shared/docs/cscm.md §6.1).
-#[inline]
-pub fn fit(fc_mpa: f64, a: f64, b: f64, c: f64) -> f64 {
-    a * fc_mpa * fc_mpa + b * fc_mpa + c
-}
-
-/// Young's modulus of the built-in calibration, Pa:
-/// `E = 0.85 · 21.5 GPa · (f'c / 10 MPa)^{1/3}` — CEB-FIP MC90's reduced modulus 0.85·E_ci
-/// with f_cm taken equal to f'c (shared/docs/cscm.md §6.2 \[D\]; it reproduces Table 1's G and
-/// K to 0.1 %).
-pub fn young_modulus(fc: f64) -> f64 {
-    0.85 * 21.5e9 * (fc / 10.0e6).cbrt()
-}
-
-/// Poisson's ratio of the built-in calibration (§6.2, implied exactly by Table 1's G and K).
-pub const POISSON: f64 = 0.15;
-
-/// Default tensile fracture energy GFT, J/m²: the CEB-FIP Model Code 1990 rule
-/// `G_F = G_F0(d_max) · (f_cm / 10 MPa)^0.7`, with the base value fitted through the MC90
-/// table (0.025 / 0.030 / 0.058 N/mm for 8 / 16 / 32 mm) as
-/// `G_F0 = 0.0469 d² − 0.5 d + 26` N/m (d in mm), and f_cm taken = f'c as in the modulus rule.
-///
-/// LS-DYNA's own DAGG fit was not found (shared/docs/cscm.md §6.3, §9.1): this is the
-/// best-documented alternative, not confirmed to be LS-DYNA's. For 43.1 MPa it gives
-/// 69.5 J/m² at 8 mm and 93.0 J/m² at 19 mm; the paper's Table 1 value (83.25 J/m²) must be
-/// set as an override.
-pub fn mc90_fracture_energy(fc: f64, aggregate_size: f64) -> f64 {
-    let d_mm = aggregate_size * 1e3;
-    let gf0 = 0.0469 * d_mm * d_mm - 0.5 * d_mm + 26.0;
-    gf0 * (fc / 10.0e6).powf(0.7)
-}
-
-/// Default INCRE: one tenth of the uniaxial yield strain f'c/E.
-///
-/// LS-DYNA sets its default from the shear strength and stiffness by a formula not found in
-/// the text consulted (shared/docs/cscm.md §3.2, §9.4). This is our choice; the integration
-/// test `incre_halving_does_not_change_the_response` confirms that halving it changes the
-/// single-point response by less than 0.5 % (numbers in that test).
-pub fn default_incre(fc: f64, young: f64) -> f64 {
-    0.1 * fc / young
-}
-
 /// A value with its origin, before validation.
 struct Sourced {
     value: f64,
     source: String,
 }
 
-fn pick(over: Option<f64>, generated: f64, source: &str) -> Sourced {
+/// The override if given, else the generated value with its source.
+fn pick(over: Option<f64>, generated: f64, source: impl Into<String>) -> Sourced {
     match over {
         Some(v) => Sourced {
             value: v,
@@ -402,7 +482,7 @@ fn pick(over: Option<f64>, generated: f64, source: &str) -> Sourced {
         },
         None => Sourced {
             value: generated,
-            source: source.to_string(),
+            source: source.into(),
         },
     }
 }
@@ -423,9 +503,113 @@ fn check(field: &str, value: f64, ok: bool, allowed: &str) -> Result<f64, ParamE
     }
 }
 
+/// Check a generated parameter (finite and admissible; an error names `overrides.<name>`)
+/// and record its row.
+fn take(
+    rows: &mut Vec<ParamRow>,
+    name: &'static str,
+    unit: &'static str,
+    rule: Admissible,
+    s: Sourced,
+) -> Result<f64, ParamError> {
+    let field = format!("overrides.{name}");
+    let v = check(&field, s.value, rule.admits(s.value), &rule.describe(unit))?;
+    rows.push(ParamRow {
+        name,
+        value: v,
+        unit,
+        source: s.source,
+    });
+    Ok(v)
+}
+
+/// The validated input fields that are not generated.
+struct Given {
+    density: f64,
+    fc: f64,
+    aggregate_size: f64,
+    rate_effects: bool,
+    erode: f64,
+    recov: f64,
+    cap_retraction: bool,
+    pre_damage: f64,
+    characteristic_length: f64,
+}
+
 /// Build and validate the parameter set from the input. `char_length` is the already chosen
 /// characteristic length L (m).
 pub(crate) fn build(input: &CscmInput, char_length: f64) -> Result<CscmParams, ParamError> {
+    let given = validate_input(input, char_length)?;
+    let mut rows: Vec<ParamRow> = Vec::with_capacity(48);
+    rows.extend([
+        ParamRow {
+            name: "density",
+            value: given.density,
+            unit: "kg/m^3",
+            source: "input".into(),
+        },
+        ParamRow {
+            name: "fc",
+            value: given.fc,
+            unit: "Pa",
+            source: "input".into(),
+        },
+        ParamRow {
+            name: "aggregate_size",
+            value: given.aggregate_size,
+            unit: "m",
+            source: "input".into(),
+        },
+    ]);
+    let mut p = generate(&given, &input.overrides, rows)?;
+    check_cross_fields(&p)?;
+    p.rows.extend([
+        ParamRow {
+            name: "irate",
+            value: f64::from(u8::from(p.rate_effects)),
+            unit: "-",
+            source: "input rate_effects".into(),
+        },
+        ParamRow {
+            name: "erode",
+            value: p.erode,
+            unit: "-",
+            source: "input".into(),
+        },
+        ParamRow {
+            name: "recov",
+            value: p.recov,
+            unit: "-",
+            source: "input".into(),
+        },
+        ParamRow {
+            name: "itretrc",
+            value: f64::from(u8::from(p.cap_retraction)),
+            unit: "-",
+            source: "input cap_retraction".into(),
+        },
+        ParamRow {
+            name: "pred",
+            value: p.pre_damage,
+            unit: "-",
+            source: "input pre_damage".into(),
+        },
+        ParamRow {
+            name: "characteristic_length",
+            value: p.characteristic_length,
+            unit: "m",
+            source: if input.characteristic_length.is_some() {
+                "input".into()
+            } else {
+                "caller's particle spacing dx".into()
+            },
+        },
+    ]);
+    Ok(p)
+}
+
+/// Check the input fields that are not generated (the characteristic length already chosen).
+fn validate_input(input: &CscmInput, char_length: f64) -> Result<Given, ParamError> {
     let density = check(
         "density",
         input.density,
@@ -438,8 +622,7 @@ pub(crate) fn build(input: &CscmInput, char_length: f64) -> Result<CscmParams, P
         input.fc >= FC_MIN && input.fc <= FC_MAX,
         "must be between 20e6 and 58e6 Pa for the built-in fits",
     )?;
-    let o = &input.overrides;
-    let dagg = if o.gft.is_some() {
+    let aggregate_size = if input.overrides.gft.is_some() {
         check(
             "aggregate_size",
             input.aggregate_size,
@@ -455,6 +638,7 @@ pub(crate) fn build(input: &CscmInput, char_length: f64) -> Result<CscmParams, P
              (or give overrides.gft)",
         )?
     };
+    // ERODE in (0, 1) is allowed and meaningless (no erosion), as in LS-DYNA.
     let erode = check(
         "erode",
         input.erode,
@@ -473,296 +657,38 @@ pub(crate) fn build(input: &CscmInput, char_length: f64) -> Result<CscmParams, P
         (0.0..1.0).contains(&input.pre_damage),
         "must be in [0, 1)",
     )?;
-    let char_length = check(
+    let characteristic_length = check(
         "characteristic_length",
         char_length,
         char_length > 0.0,
         "must be a positive length in m",
     )?;
+    Ok(Given {
+        density,
+        fc,
+        aggregate_size,
+        rate_effects: input.rate_effects,
+        erode,
+        recov,
+        cap_retraction: input.cap_retraction,
+        pre_damage,
+        characteristic_length,
+    })
+}
 
-    let f = fc / MPA;
-    let young = young_modulus(fc);
-    let g_gen = young / (2.0 * (1.0 + POISSON));
-    let k_gen = young / (3.0 * (1.0 - 2.0 * POISSON));
-    const FIT: &str = "f'c fit (FHWA REV_1 set, cscm.md 6.1)";
-    const MOD: &str = "CEB-FIP E=0.85*21.5GPa*(f'c/10MPa)^(1/3), nu=0.15 (cscm.md 6.2)";
-    const DEF: &str = "LS-DYNA default (cscm.md 6.1)";
-
-    let mut rows: Vec<ParamRow> = Vec::with_capacity(48);
-    let mut take = |name: &'static str,
-                    unit: &'static str,
-                    s: Sourced,
-                    ok: fn(f64) -> bool,
-                    allowed: &str|
-     -> Result<f64, ParamError> {
-        let field = format!("overrides.{name}");
-        let v = check(&field, s.value, ok(s.value), allowed)?;
-        rows.push(ParamRow {
-            name,
-            value: v,
-            unit,
-            source: s.source,
-        });
-        Ok(v)
-    };
-
-    let pos = |v: f64| v > 0.0;
-    let nonneg = |v: f64| v >= 0.0;
-    let ratio = |v: f64| (0.0..=1.5).contains(&v);
-
-    let g = take("g", "Pa", pick(o.g, g_gen, MOD), pos, "must be > 0 Pa")?;
-    let k = take("k", "Pa", pick(o.k, k_gen, MOD), pos, "must be > 0 Pa")?;
-    let alpha = take(
-        "alpha",
-        "Pa",
-        pick(o.alpha, fit(f, -0.003, 0.3169747, 7.7047) * MPA, FIT),
-        pos,
-        "must be > 0 Pa",
-    )?;
-    let theta = take(
-        "theta",
-        "-",
-        pick(o.theta, fit(f, 1.3216e-05, 2.3548e-03, 0.2140058), FIT),
-        nonneg,
-        "must be >= 0",
-    )?;
-    let lamda = take(
-        "lamda",
-        "Pa",
-        pick(o.lamda, 10.5 * MPA, FIT),
-        nonneg,
-        "must be >= 0 Pa",
-    )?;
-    let beta = take(
-        "beta",
-        "1/Pa",
-        pick(o.beta, 1.929e-02 / MPA, FIT),
-        nonneg,
-        "must be >= 0 1/Pa",
-    )?;
-    let alpha1 = take(
-        "alpha1",
-        "-",
-        pick(o.alpha1, 0.74735, FIT),
-        ratio,
-        "must be in [0, 1.5]",
-    )?;
-    let theta1 = take(
-        "theta1",
-        "1/Pa",
-        pick(
-            o.theta1,
-            fit(f, -4.0856e-07, -1.2132e-06, 1.5593e-03) / MPA,
-            FIT,
-        ),
-        nonneg,
-        "must be >= 0 1/Pa",
-    )?;
-    let lamda1 = take(
-        "lamda1",
-        "-",
-        pick(o.lamda1, 0.17, FIT),
-        ratio,
-        "must be in [0, 1.5]",
-    )?;
-    let beta1 = take(
-        "beta1",
-        "1/Pa",
-        pick(
-            o.beta1,
-            fit(f, -1.9972e-05, 2.2655e-04, 8.1748e-02) / MPA,
-            FIT,
-        ),
-        nonneg,
-        "must be >= 0 1/Pa",
-    )?;
-    let alpha2 = take(
-        "alpha2",
-        "-",
-        pick(o.alpha2, 0.66, FIT),
-        ratio,
-        "must be in [0, 1.5]",
-    )?;
-    let theta2 = take(
-        "theta2",
-        "1/Pa",
-        pick(
-            o.theta2,
-            fit(f, -4.8697e-07, -1.8883e-06, 1.8822e-03) / MPA,
-            FIT,
-        ),
-        nonneg,
-        "must be >= 0 1/Pa",
-    )?;
-    let lamda2 = take(
-        "lamda2",
-        "-",
-        pick(o.lamda2, 0.16, FIT),
-        ratio,
-        "must be in [0, 1.5]",
-    )?;
-    let beta2 = take(
-        "beta2",
-        "1/Pa",
-        pick(
-            o.beta2,
-            fit(f, -1.9972e-05, 2.2655e-04, 8.2748e-02) / MPA,
-            FIT,
-        ),
-        nonneg,
-        "must be >= 0 1/Pa",
-    )?;
-    let r = take("r", "-", pick(o.r, 5.0, FIT), pos, "must be > 0")?;
-    let x0 = take(
-        "x0",
-        "Pa",
-        pick(o.x0, fit(f, 8.769178e-03, -7.3302306e-02, 84.85) * MPA, FIT),
-        pos,
-        "must be > 0 Pa",
-    )?;
-    let w = take(
-        "w",
-        "-",
-        pick(o.w, 0.05, FIT),
-        |v| v > 0.0 && v < 1.0,
-        "must be in (0, 1)",
-    )?;
-    let d1 = take(
-        "d1",
-        "1/Pa",
-        pick(o.d1, 2.5e-04 / MPA, FIT),
-        nonneg,
-        "must be >= 0 1/Pa",
-    )?;
-    let d2 = take(
-        "d2",
-        "1/Pa^2",
-        pick(o.d2, 3.49e-07 / (MPA * MPA), FIT),
-        nonneg,
-        "must be >= 0 1/Pa^2",
-    )?;
-    let b = take("b", "-", pick(o.b, 100.0, DEF), pos, "must be > 0")?;
-    let d = take("d", "-", pick(o.d, 0.1, DEF), pos, "must be > 0")?;
-    let gft_src = format!(
-        "CEB-FIP MC90 rule, d_max = {:.1} mm (cscm.md 6.3; not LS-DYNA's confirmed fit)",
-        dagg * 1e3
-    );
-    let gft = take(
-        "gft",
-        "J/m^2",
-        pick(o.gft, mc90_fracture_energy(fc, dagg), &gft_src),
-        pos,
-        "must be > 0 J/m^2",
-    )?;
-    let gfc = take(
-        "gfc",
-        "J/m^2",
-        pick(o.gfc, 100.0 * gft, "100*GFT (cscm.md 6.1)"),
-        pos,
-        "must be > 0 J/m^2",
-    )?;
-    let gfs = take(
-        "gfs",
-        "J/m^2",
-        pick(o.gfs, gft, "GFT (cscm.md 6.1)"),
-        pos,
-        "must be > 0 J/m^2",
-    )?;
-    let pwrc = take("pwrc", "-", pick(o.pwrc, 5.0, DEF), nonneg, "must be >= 0")?;
-    let pwrt = take("pwrt", "-", pick(o.pwrt, 1.0, DEF), nonneg, "must be >= 0")?;
-    let pmod = take("pmod", "-", pick(o.pmod, 0.0, DEF), nonneg, "must be >= 0")?;
-    let fpsi = f * PSI_PER_MPA;
-    const RATE: &str = "f'c fit, argument in psi (cscm.md 5.3; our reading)";
-    let eta0c = take(
-        "eta0c",
-        "s",
-        pick(
-            o.eta0c,
-            fit(fpsi, 1.2772337e-11, -1.0613722e-07, 3.203497e-04),
-            RATE,
-        ),
-        nonneg,
-        "must be >= 0 s",
-    )?;
-    let nc = take(
-        "nc",
-        "-",
-        pick(o.nc, 0.78, DEF),
-        |v| (0.0..=1.0).contains(&v),
-        "must be in [0, 1]",
-    )?;
-    let eta0t = take(
-        "eta0t",
-        "s",
-        pick(
-            o.eta0t,
-            fit(fpsi, 8.0614774e-13, -9.77736719e-10, 5.0752351e-05),
-            RATE,
-        ),
-        nonneg,
-        "must be >= 0 s",
-    )?;
-    let nt = take(
-        "nt",
-        "-",
-        pick(o.nt, 0.48, DEF),
-        |v| (0.0..=1.0).contains(&v),
-        "must be in [0, 1]",
-    )?;
-    let over_gen = fit(f, 1.309663e-02, -0.3927659, 21.45) * MPA;
-    let overc = take(
-        "overc",
-        "Pa",
-        pick(o.overc, over_gen, FIT),
-        pos,
-        "must be > 0 Pa",
-    )?;
-    let overt = take(
-        "overt",
-        "Pa",
-        pick(o.overt, over_gen, FIT),
-        pos,
-        "must be > 0 Pa",
-    )?;
-    let srate = take(
-        "srate",
-        "-",
-        pick(o.srate, 1.0, DEF),
-        nonneg,
-        "must be >= 0",
-    )?;
-    let repow = take(
-        "repow",
-        "-",
-        pick(o.repow, 1.0, DEF),
-        nonneg,
-        "must be >= 0",
-    )?;
-    let young_used = 9.0 * k * g / (3.0 * k + g);
-    let incre = take(
-        "incre",
-        "-",
-        pick(
-            o.incre,
-            default_incre(fc, young_used),
-            "0.1*f'c/E (our choice, cscm.md 3.2)",
-        ),
-        pos,
-        "must be > 0",
-    )?;
-
-    // Cross-field conditions of the surfaces.
-    if alpha <= lamda {
+/// The conditions between parameters that the surfaces need.
+fn check_cross_fields(p: &CscmParams) -> Result<(), ParamError> {
+    if p.alpha <= p.lamda {
         return Err(ParamError::new(
             "overrides.alpha",
             format!(
                 "must exceed lamda ({}) so that the shear surface has a tensile strength, got {}",
-                fmt_num(lamda),
-                fmt_num(alpha)
+                fmt_num(p.lamda),
+                fmt_num(p.alpha)
             ),
         ));
     }
-    if !(theta > 0.0 || lamda * beta > 0.0) {
+    if !(p.theta > 0.0 || p.lamda * p.beta > 0.0) {
         return Err(ParamError::new(
             "overrides.theta",
             "theta or lamda*beta must be > 0 so that the shear surface has a tensile cut-off, \
@@ -770,8 +696,8 @@ pub(crate) fn build(input: &CscmInput, char_length: f64) -> Result<CscmParams, P
         ));
     }
     for (field, q0) in [
-        ("overrides.alpha1", alpha1 - lamda1),
-        ("overrides.alpha2", alpha2 - lamda2),
+        ("overrides.alpha1", p.alpha1 - p.lamda1),
+        ("overrides.alpha2", p.alpha2 - p.lamda2),
     ] {
         if !(0.5..=1.0).contains(&q0) {
             return Err(ParamError::new(
@@ -783,128 +709,13 @@ pub(crate) fn build(input: &CscmInput, char_length: f64) -> Result<CscmParams, P
             ));
         }
     }
-    if !(d1 > 0.0 || d2 > 0.0) {
+    if !(p.d1 > 0.0 || p.d2 > 0.0) {
         return Err(ParamError::new(
             "overrides.d1",
             "d1 or d2 must be > 0 (cap hardening law), got both 0",
         ));
     }
-    if input.erode > 0.0 && input.erode < 1.0 {
-        // Allowed and meaningless (no erosion), as in LS-DYNA; nothing to report.
-    }
-
-    let mut all_rows = vec![
-        ParamRow {
-            name: "density",
-            value: density,
-            unit: "kg/m^3",
-            source: "input".into(),
-        },
-        ParamRow {
-            name: "fc",
-            value: fc,
-            unit: "Pa",
-            source: "input".into(),
-        },
-        ParamRow {
-            name: "aggregate_size",
-            value: dagg,
-            unit: "m",
-            source: "input".into(),
-        },
-    ];
-    all_rows.append(&mut rows);
-    all_rows.extend([
-        ParamRow {
-            name: "irate",
-            value: f64::from(u8::from(input.rate_effects)),
-            unit: "-",
-            source: "input rate_effects".into(),
-        },
-        ParamRow {
-            name: "erode",
-            value: erode,
-            unit: "-",
-            source: "input".into(),
-        },
-        ParamRow {
-            name: "recov",
-            value: recov,
-            unit: "-",
-            source: "input".into(),
-        },
-        ParamRow {
-            name: "itretrc",
-            value: f64::from(u8::from(input.cap_retraction)),
-            unit: "-",
-            source: "input cap_retraction".into(),
-        },
-        ParamRow {
-            name: "pred",
-            value: pre_damage,
-            unit: "-",
-            source: "input pre_damage".into(),
-        },
-        ParamRow {
-            name: "characteristic_length",
-            value: char_length,
-            unit: "m",
-            source: if input.characteristic_length.is_some() {
-                "input".into()
-            } else {
-                "caller's particle spacing dx".into()
-            },
-        },
-    ]);
-
-    Ok(CscmParams {
-        density,
-        fc,
-        aggregate_size: dagg,
-        g,
-        k,
-        alpha,
-        theta,
-        lamda,
-        beta,
-        alpha1,
-        theta1,
-        lamda1,
-        beta1,
-        alpha2,
-        theta2,
-        lamda2,
-        beta2,
-        r,
-        x0,
-        w,
-        d1,
-        d2,
-        b,
-        d,
-        gft,
-        gfc,
-        gfs,
-        pwrc,
-        pwrt,
-        pmod,
-        eta0c,
-        nc,
-        eta0t,
-        nt,
-        overc,
-        overt,
-        srate,
-        repow,
-        incre,
-        rate_effects: input.rate_effects,
-        erode,
-        recov,
-        cap_retraction: input.cap_retraction,
-        pre_damage,
-        characteristic_length: char_length,
-        rows: all_rows,
-    })
+    Ok(())
 }
 
 impl CscmParams {
@@ -943,7 +754,7 @@ mod tests {
 
     #[test]
     fn fits_reproduce_the_spec_table_for_43_1_mpa() {
-        // shared/docs/cscm.md §6.4 (values computed there from the §6.1 fits).
+        // docs/cscm.md §6.4 (values computed there from the §6.1 fits).
         let p = build(&CscmInput::paper(), 0.0025).unwrap();
         let want = [
             (p.g, 1.29307e10),
@@ -1066,6 +877,42 @@ mod tests {
         let row = p.rows.iter().find(|r| r.name == "alpha").unwrap();
         assert!(row.source.contains("fit"));
         assert!(p.table().contains("gft"));
+    }
+
+    #[test]
+    fn every_table_parameter_has_an_override_key_and_a_row() {
+        let base = CscmInput::new(43.1e6);
+        let p = build(&base, 0.0025).unwrap();
+        let names: Vec<&str> = p.rows.iter().map(|r| r.name).collect();
+        assert_eq!(&names[3..3 + GENERATED.len()], GENERATED);
+        for (n, name) in GENERATED.iter().enumerate() {
+            // Overriding a parameter with its generated value, through its serde key, changes
+            // only that row's source.
+            let value = p.rows[3 + n].value;
+            let mut overrides = serde_json::Map::new();
+            overrides.insert(name.to_string(), serde_json::json!(value));
+            let mut input = base.clone();
+            input.overrides = serde_json::from_value(overrides.into()).unwrap();
+            let q = build(&input, 0.0025).unwrap();
+            for (i, (a, b)) in p.rows.iter().zip(&q.rows).enumerate() {
+                assert_eq!(
+                    a.value.to_bits(),
+                    b.value.to_bits(),
+                    "{name}: row {}",
+                    a.name
+                );
+                if i == 3 + n {
+                    assert_eq!(b.source, "override", "{name}");
+                } else {
+                    assert_eq!(a.source, b.source, "{name}: row {}", a.name);
+                }
+            }
+            // A negative value is inadmissible for every parameter; the error names its key.
+            input.overrides = serde_json::from_value(serde_json::json!({ *name: -1.0 })).unwrap();
+            let e = build(&input, 0.0025).unwrap_err();
+            assert_eq!(e.field(), format!("overrides.{name}"), "{e}");
+            assert!(e.message().ends_with(", got -1e0"), "{e}");
+        }
     }
 
     #[test]

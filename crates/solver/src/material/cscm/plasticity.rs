@@ -1,7 +1,8 @@
 //! Inviscid plasticity of the CSCM: elastic trial, sub-incrementation, return mapping
-//! (associated flow, cutting-plane iteration), cap hardening (shared/docs/cscm.md §2.1, §2.4,
+//! (associated flow, cutting-plane iteration), cap hardening (docs/cscm.md §2.1, §2.4,
 //! §3).
 
+use super::params::CscmParams;
 use super::surfaces::{Surfaces, bisect, rubin, rubin_angle};
 use crate::material::elastic::hooke_increment;
 use crate::tensor::Sym3;
@@ -150,6 +151,25 @@ pub struct Plasticity {
     pub retract: bool,
     /// Maximum strain per sub-increment.
     pub incre: f64,
+}
+
+impl Plasticity {
+    /// The plasticity of a parameter set.
+    pub(crate) fn from_params(p: &CscmParams) -> Plasticity {
+        Plasticity {
+            surf: Surfaces::new(p),
+            law: CapLaw {
+                x0: p.x0,
+                w: p.w,
+                d1: p.d1,
+                d2: p.d2,
+            },
+            k: p.k,
+            g: p.g,
+            retract: p.cap_retraction,
+            incre: p.incre,
+        }
+    }
 }
 
 impl Plasticity {
@@ -448,12 +468,12 @@ mod tests {
 
     fn paper() -> Plasticity {
         let p = build(&CscmInput::paper(), 0.0025).unwrap();
-        crate::material::cscm::plasticity_of(&p)
+        Plasticity::from_params(&p)
     }
 
     #[test]
     fn hardening_law_points_match_t9() {
-        // T9 (shared/docs/cscm.md §7): εv^p(X) for X = 150, 200, 300, 400, 600, 1000 MPa.
+        // T9 (docs/cscm.md §7): εv^p(X) for X = 150, 200, 300, 400, 600, 1000 MPa.
         let pl = paper();
         let want = [
             (150e6, 0.00069),

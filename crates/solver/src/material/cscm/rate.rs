@@ -1,5 +1,5 @@
 //! Viscoplastic rate effects of the CSCM (IRATE = 1), Duvaut–Lions form
-//! (shared/docs/cscm.md §5; \[R\] — the structure is the FHWA manual's, the details below are
+//! (docs/cscm.md §5; \[R\] — the structure is the FHWA manual's, the details below are
 //! our documented choices).
 //!
 //! * `σ_vp = (1 − γ) σ_T + γ σ_P`, `γ = (Δt/η) / (1 + Δt/η)`: σ_T the elastic trial from the
@@ -16,6 +16,7 @@
 //!   readings: with psi the three polynomial terms are of comparable size, which is what a
 //!   deliberate fit looks like, and Novozhilov's implementation uses psi since 2018).
 
+use super::params::CscmParams;
 use crate::tensor::Sym3;
 
 /// Lowest effective strain rate used in the fluidity, 1/s.
@@ -33,6 +34,23 @@ pub struct RateModel {
     pub overt: f64,
     pub pwrc: f64,
     pub pwrt: f64,
+}
+
+impl RateModel {
+    /// The rate model of a parameter set.
+    pub(crate) fn from_params(p: &CscmParams) -> RateModel {
+        RateModel {
+            eta0c: p.eta0c,
+            nc: p.nc,
+            eta0t: p.eta0t,
+            nt: p.nt,
+            srate: p.srate,
+            overc: p.overc,
+            overt: p.overt,
+            pwrc: p.pwrc,
+            pwrt: p.pwrt,
+        }
+    }
 }
 
 /// `√(⅔ Δε:Δε) / Δt`, floored at [`MIN_RATE`]; 0 for a non-positive or non-finite Δt.
@@ -111,12 +129,12 @@ mod tests {
             0.0025,
         )
         .unwrap();
-        (crate::material::cscm::rate_of(&p), p.young())
+        (RateModel::from_params(&p), p.young())
     }
 
     #[test]
     fn one_dimensional_overstress_matches_t16() {
-        // T16 (shared/docs/cscm.md §7): in 1-D the Duvaut–Lions update at constant strain rate
+        // T16 (docs/cscm.md §7): in 1-D the Duvaut–Lions update at constant strain rate
         // reaches the steady overstress Δ = E·η·ε̇ = E·η0·ε̇^(1−n); at 1/s in compression that
         // is 4.64 MPa with the psi reading of ETA0C (9.39 MPa with the MPa reading).
         let (m, e) = paper_rate();

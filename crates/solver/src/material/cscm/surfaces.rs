@@ -1,7 +1,7 @@
 //! The CSCM yield surface: TXC shear surface, Rubin three-invariant scaling, cap, and the
 //! combined ("continuous") yield function with its stress gradient.
 //!
-//! Sign conventions (shared/docs/cscm.md §0): stress tension-positive; the surfaces use the
+//! Sign conventions (docs/cscm.md §0): stress tension-positive; the surfaces use the
 //! compression-positive first invariant `I1 = −tr σ`; `J2 = ½ s:s`, `J3 = det s`; the Rubin
 //! angle `β̂ ∈ [−π/6, π/6]` with `sin 3β̂ = −(3√3/2) J3 / J2^{3/2}`, so that `β̂ = +π/6` on the
 //! compression meridian (TXC, uniaxial compression), 0 in torsion and `−π/6` on the tension
@@ -67,7 +67,7 @@ pub struct RubinValue {
     pub d_q2: f64,
 }
 
-/// Rubin three-invariant scaling ℜ(β̂; Q1, Q2) (shared/docs/cscm.md §2.3, closed form as in
+/// Rubin three-invariant scaling ℜ(β̂; Q1, Q2) (docs/cscm.md §2.3, closed form as in
 /// the FHWA manual / Novozhilov's MatCSCM.py, checked there and here):
 /// ```text
 /// a0 = 2Q1²(Q2−1), a1 = √3 Q2 + 2Q1(Q2−1), a2 = Q2,  a = (−a1 + √(a1² − 4a2a0)) / (2a2)
@@ -455,7 +455,7 @@ mod tests {
 
     #[test]
     fn rubin_takes_its_meridian_values() {
-        // T2 (shared/docs/cscm.md §7): ℜ(π/6) = 1, ℜ(0) = Q1, ℜ(−π/6) = Q2; at I1 = 30 MPa
+        // T2 (docs/cscm.md §7): ℜ(π/6) = 1, ℜ(0) = Q1, ℜ(−π/6) = Q2; at I1 = 30 MPa
         // Q1 = 0.73656, Q2 = 0.65654; under tensile pressure 0.5774 / 0.5.
         let s = paper_surfaces();
         let (q1, _) = s.q1(30e6);

@@ -1,0 +1,623 @@
+//! Ensemble files (TOML): parsing and validation.
+//!
+//! One file describes a specimen completely (geometry, material, heterogeneity, impact, floor,
+//! solver settings, run length, metric thresholds) plus the ensemble around it (name, ensemble
+//! seed, how many specimens). All quantities are SI. Every problem is reported as one line
+//! naming the field and what is allowed; TOML syntax errors carry line and column.
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use sphmc_solver::geometry::{Axis, Geometry};
+use sphmc_solver::heterogeneity::Heterogeneity;
+use sphmc_solver::material::Elastic;
+use sphmc_solver::material::cscm::{Cscm, CscmInput};
+use sphmc_solver::metrics::Thresholds;
+use sphmc_solver::{Floor, SolverSettings};
+use std::fmt;
+use std::path::Path;
+
+/// Largest seed: every reader (R's arrow reads Int64 as double) must hold it exactly.
+pub use crate::tables::MAX_SEED;
+
+/// An ensemble file that cannot be used.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConfigError(pub String);
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+fn err<T>(msg: impl Into<String>) -> Result<T, ConfigError> {
+    Err(ConfigError(msg.into()))
+}
+
+/// `[ensemble]`: what the sweep is called and how it is seeded.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnsembleSection {
+    /// Name of the ensemble; the default output folder is `results/<name>/`.
+    pub name: String,
+    /// Ensemble seed, mixed with each specimen seed to seed that specimen's generator.
+    #[serde(default = "default_ensemble_seed")]
+    pub seed: u64,
+    /// Default number of heterogeneous specimens (`sphmc run` without --count/--seeds).
+    #[serde(default = "default_specimens")]
+    pub specimens: u64,
+    /// Seed of the first specimen; specimens are seeds first_seed, first_seed + 1, ...
+    #[serde(default = "default_first_seed")]
+    pub first_seed: u64,
+}
+
+fn default_ensemble_seed() -> u64 {
+    2026
+}
+fn default_specimens() -> u64 {
+    100
+}
+fn default_first_seed() -> u64 {
+    1
+}
+
+/// `[geometry]`: the shape and the particle spacing.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometrySection {
+    /// "disc", "box", "bar", "cylinder" or "sphere".
+    pub shape: String,
+    /// Particle spacing of the cubic lattice, m.
+    pub dx: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axis: Option<Axis>,
+}
+
+impl GeometrySection {
+    /// The solver's geometry, with an error naming a missing or superfluous field.
+    pub fn to_geometry(&self) -> Result<Geometry, ConfigError> {
+        let need = |v: Option<f64>, name: &str| -> Result<f64, ConfigError> {
+            v.ok_or_else(|| {
+                ConfigError(format!(
+                    "geometry.{name}: required for shape = \"{}\"",
+                    self.shape
+                ))
+            })
+        };
+        let given: Vec<&str> = [
+            ("diameter", self.diameter.is_some()),
+            ("thickness", self.thickness.is_some()),
+            ("length", self.length.is_some()),
+            ("width", self.width.is_some()),
+            ("size", self.size.is_some()),
+            ("axis", self.axis.is_some()),
+        ]
+        .iter()
+        .filter(|(_, g)| *g)
+        .map(|(n, _)| *n)
+        .collect();
+        let (geometry, allowed): (Geometry, &[&str]) = match self.shape.as_str() {
+            "disc" => (
+                Geometry::Disc { diameter: need(self.diameter, "diameter")?, thickness: need(self.thickness, "thickness")? },
+                &["diameter", "thickness"],
+            ),
+            "box" => (
+                Geometry::Box {
+                    size: self.size.ok_or_else(|| ConfigError("geometry.size: required for shape = \"box\" ([x, y, z] in m)".into()))?,
+                },
+                &["size"],
+            ),
+            "bar" => (Geometry::Bar { length: need(self.length, "length")?, width: need(self.width, "width")? }, &["length", "width"]),
+            "cylinder" => (
+                Geometry::Cylinder {
+                    diameter: need(self.diameter, "diameter")?,
+                    length: need(self.length, "length")?,
+                    axis: self.axis.ok_or_else(|| ConfigError("geometry.axis: required for shape = \"cylinder\" (\"x\", \"y\" or \"z\")".into()))?,
+                },
+                &["diameter", "length", "axis"],
+            ),
+            "sphere" => (Geometry::Sphere { diameter: need(self.diameter, "diameter")? }, &["diameter"]),
+            other => {
+                return err(format!("geometry.shape: unknown shape \"{other}\"; allowed: \"disc\", \"box\", \"bar\", \"cylinder\", \"sphere\""));
+            }
+        };
+        if let Some(extra) = given.iter().find(|g| !allowed.contains(g)) {
+            return err(format!(
+                "geometry.{extra}: not a parameter of shape = \"{}\" (it takes {})",
+                self.shape,
+                allowed.join(", ")
+            ));
+        }
+        Ok(geometry)
+    }
+}
+
+/// Elastic material (`model = "elastic"`): density and either (bulk, shear) or (young, poisson).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ElasticInput {
+    #[serde(default = "default_density")]
+    pub density: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bulk: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub young: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<f64>,
+}
+
+fn default_density() -> f64 {
+    2400.0
+}
+
+impl ElasticInput {
+    pub fn resolve(&self) -> Result<Elastic, ConfigError> {
+        positive("material.density", self.density)?;
+        let m = match (self.bulk, self.shear, self.young, self.poisson) {
+            (Some(k), Some(g), None, None) => {
+                positive("material.bulk", k)?;
+                positive("material.shear", g)?;
+                Elastic::from_bulk_shear(self.density, k, g)
+            }
+            (None, None, Some(e), Some(nu)) => {
+                positive("material.young", e)?;
+                if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
+                    return err(format!("material.poisson: must be in (-1, 0.5), got {nu}"));
+                }
+                Elastic::from_young_poisson(self.density, e, nu)
+            }
+            _ => {
+                return err(
+                    "material: an elastic material needs either bulk and shear, or young and poisson (Pa)",
+                );
+            }
+        };
+        Ok(m)
+    }
+}
+
+/// The material of a specimen.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "model", rename_all = "lowercase")]
+pub enum MaterialInput {
+    Elastic(ElasticInput),
+    Cscm(CscmInput),
+}
+
+impl MaterialInput {
+    /// From the `[material]` table: `model = "elastic"` or `"cscm"` and that model's fields.
+    fn from_table(mut t: toml::Table) -> Result<MaterialInput, ConfigError> {
+        let model = match t.remove("model") {
+            Some(toml::Value::String(s)) => s,
+            Some(other) => {
+                return err(format!(
+                    "material.model: must be a string (\"elastic\" or \"cscm\"), got {other}"
+                ));
+            }
+            None => return err("material.model: required (\"elastic\" or \"cscm\")"),
+        };
+        let value = toml::Value::Table(t);
+        match model.as_str() {
+            "elastic" => value
+                .try_into()
+                .map(MaterialInput::Elastic)
+                .map_err(|e| ConfigError(format!("material: {}", one_line(&e.to_string())))),
+            "cscm" => value
+                .try_into()
+                .map(MaterialInput::Cscm)
+                .map_err(|e| ConfigError(format!("material: {}", one_line(&e.to_string())))),
+            other => err(format!(
+                "material.model: unknown model \"{other}\"; allowed: \"elastic\", \"cscm\""
+            )),
+        }
+    }
+
+    pub fn density(&self) -> f64 {
+        match self {
+            MaterialInput::Elastic(e) => e.density,
+            MaterialInput::Cscm(c) => c.density,
+        }
+    }
+}
+
+/// A material ready for the solver.
+#[derive(Clone, Debug)]
+pub enum MaterialModel {
+    Elastic(Elastic),
+    Cscm(Box<Cscm>),
+}
+
+/// `[impact]`: how the specimen meets the floor.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImpactSection {
+    /// Downward impact speed, m/s.
+    pub speed: f64,
+    /// Height of the lowest particle centre above the floor's contact plane at t = 0, m.
+    pub gap: f64,
+    /// Gravitational acceleration (downwards), m/s².
+    pub gravity: f64,
+}
+
+impl Default for ImpactSection {
+    fn default() -> Self {
+        ImpactSection {
+            speed: 15.0,
+            gap: 0.0,
+            gravity: 9.81,
+        }
+    }
+}
+
+/// `[run]`: length and sampling of a specimen.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSection {
+    /// Simulated end time, s (all specimens are compared at this instant).
+    pub end_time: f64,
+    /// Interval of the time series and of snapshots, s.
+    pub output_interval: f64,
+}
+
+/// `[output]`: what a specimen writes besides its table row.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSection {
+    /// Keep the time series of every specimen (timeseries.parquet).
+    pub timeseries: bool,
+    /// Write a damage picture (PNG) of every specimen of an ensemble run.
+    pub damage_pictures: bool,
+}
+
+impl Default for OutputSection {
+    fn default() -> Self {
+        OutputSection {
+            timeseries: true,
+            damage_pictures: true,
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EnsembleFile {
+    ensemble: EnsembleSection,
+    geometry: GeometrySection,
+    material: toml::Table,
+    #[serde(default)]
+    heterogeneity: Heterogeneity,
+    #[serde(default)]
+    impact: ImpactSection,
+    #[serde(default)]
+    floor: Floor,
+    #[serde(default)]
+    solver: SolverSettings,
+    run: RunSection,
+    #[serde(default)]
+    metrics: Thresholds,
+    #[serde(default)]
+    output: OutputSection,
+}
+
+/// A validated ensemble file.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Ensemble {
+    pub ensemble: EnsembleSection,
+    pub geometry: GeometrySection,
+    pub material: MaterialInput,
+    pub heterogeneity: Heterogeneity,
+    pub impact: ImpactSection,
+    pub floor: Floor,
+    pub solver: SolverSettings,
+    pub run: RunSection,
+    pub metrics: Thresholds,
+    pub output: OutputSection,
+}
+
+/// The part of an ensemble that determines every specimen's result (everything but the
+/// number of specimens and the output choices): two files with the same physics hash give the
+/// same specimen for the same seed.
+#[derive(Serialize)]
+struct Physics<'a> {
+    name: &'a str,
+    seed: u64,
+    geometry: &'a GeometrySection,
+    material: &'a MaterialInput,
+    heterogeneity: &'a Heterogeneity,
+    impact: &'a ImpactSection,
+    floor: &'a Floor,
+    solver: &'a SolverSettings,
+    run: &'a RunSection,
+    metrics: &'a Thresholds,
+}
+
+/// TOML's errors span several lines (a source excerpt): keep them to one.
+fn one_line(s: &str) -> String {
+    let excerpt = |l: &str| {
+        // Source excerpt lines look like "15 | cfl = 3", "|" or "^^^".
+        let digits = l.chars().take_while(|c| c.is_ascii_digit()).count();
+        l.starts_with('|')
+            || l.chars().all(|c| c == '^' || c == ' ')
+            || (digits > 0 && l[digits..].trim_start().starts_with('|'))
+    };
+    let mut parts: Vec<&str> = s
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !excerpt(l))
+        .collect();
+    parts.dedup();
+    parts.join("; ")
+}
+
+fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        err(format!("{field}: must be a positive number, got {v}"))
+    }
+}
+
+impl Ensemble {
+    /// Read and validate an ensemble file.
+    pub fn load(path: &Path) -> Result<Ensemble, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            ConfigError(format!("cannot read ensemble file {}: {e}", path.display()))
+        })?;
+        Ensemble::parse(&text).map_err(|e| ConfigError(format!("{}: {}", path.display(), e.0)))
+    }
+
+    /// Parse and validate the text of an ensemble file.
+    pub fn parse(text: &str) -> Result<Ensemble, ConfigError> {
+        let file: EnsembleFile =
+            toml::from_str(text).map_err(|e| ConfigError(one_line(&e.to_string())))?;
+        let material = MaterialInput::from_table(file.material)?;
+        let e = Ensemble {
+            ensemble: file.ensemble,
+            geometry: file.geometry,
+            material,
+            heterogeneity: file.heterogeneity,
+            impact: file.impact,
+            floor: file.floor,
+            solver: file.solver,
+            run: file.run,
+            metrics: file.metrics,
+            output: file.output,
+        };
+        e.validate()?;
+        Ok(e)
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        let en = &self.ensemble;
+        if en.name.is_empty()
+            || !en
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
+            || en.name.starts_with('.')
+        {
+            return err(format!(
+                "ensemble.name: \"{}\" must be non-empty and use only letters, digits, '-', '_' and '.' (it names the output folder)",
+                en.name
+            ));
+        }
+        if en.seed > MAX_SEED {
+            return err(format!(
+                "ensemble.seed: must be at most 2^53 - 1 = {MAX_SEED}, got {}",
+                en.seed
+            ));
+        }
+        if en.first_seed == 0 || en.first_seed > MAX_SEED {
+            return err(format!(
+                "ensemble.first_seed: must be in 1..={MAX_SEED} (seed 0 is the homogeneous baseline), got {}",
+                en.first_seed
+            ));
+        }
+        if en.specimens == 0 || en.first_seed + en.specimens - 1 > MAX_SEED {
+            return err(format!(
+                "ensemble.specimens: must be at least 1 and keep every seed below 2^53, got {}",
+                en.specimens
+            ));
+        }
+        positive("geometry.dx", self.geometry.dx)?;
+        let geometry = self.geometry.to_geometry()?;
+        geometry
+            .lattice(self.geometry.dx)
+            .map_err(|e| ConfigError(e.to_string()))?;
+        self.resolve_material()?;
+        self.heterogeneity
+            .validate()
+            .map_err(|e| ConfigError(e.to_string()))?;
+        let im = &self.impact;
+        if !(im.speed.is_finite() && im.speed >= 0.0) {
+            return err(format!(
+                "impact.speed: must be a speed >= 0 in m/s (downwards), got {}",
+                im.speed
+            ));
+        }
+        if !(im.gap.is_finite() && im.gap >= 0.0) {
+            return err(format!("impact.gap: must be >= 0 m, got {}", im.gap));
+        }
+        if !(im.gravity.is_finite() && im.gravity >= 0.0) {
+            return err(format!(
+                "impact.gravity: must be >= 0 m/s2 (downwards), got {}",
+                im.gravity
+            ));
+        }
+        self.floor
+            .validate()
+            .map_err(|e| ConfigError(e.to_string()))?;
+        self.solver
+            .validate()
+            .map_err(|e| ConfigError(e.to_string()))?;
+        positive("run.end_time", self.run.end_time)?;
+        positive("run.output_interval", self.run.output_interval)?;
+        if self.run.output_interval > self.run.end_time {
+            return err(format!(
+                "run.output_interval: must not exceed run.end_time ({} s), got {}",
+                self.run.end_time, self.run.output_interval
+            ));
+        }
+        if self.run.end_time / self.run.output_interval > 1e6 {
+            return err(
+                "run.output_interval: more than a million samples per specimen; make it larger",
+            );
+        }
+        self.metrics
+            .validate()
+            .map_err(|e| ConfigError(e.to_string()))?;
+        Ok(())
+    }
+
+    /// The solver's geometry (validated at load).
+    pub fn geometry(&self) -> Geometry {
+        self.geometry.to_geometry().expect("validated at load")
+    }
+
+    /// The material for the solver; CSCM's regularisation length defaults to dx.
+    pub fn resolve_material(&self) -> Result<MaterialModel, ConfigError> {
+        match &self.material {
+            MaterialInput::Elastic(e) => e.resolve().map(MaterialModel::Elastic),
+            MaterialInput::Cscm(c) => c
+                .resolve(self.geometry.dx)
+                .map(|m| MaterialModel::Cscm(Box::new(m)))
+                .map_err(|e| ConfigError(format!("material.{e}"))),
+        }
+    }
+
+    /// The ensemble as JSON (for table metadata).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("an ensemble serialises")
+    }
+
+    /// SHA-256 (hex) of the part of the ensemble that determines specimen results.
+    pub fn physics_hash(&self) -> String {
+        let p = Physics {
+            name: &self.ensemble.name,
+            seed: self.ensemble.seed,
+            geometry: &self.geometry,
+            material: &self.material,
+            heterogeneity: &self.heterogeneity,
+            impact: &self.impact,
+            floor: &self.floor,
+            solver: &self.solver,
+            run: &self.run,
+            metrics: &self.metrics,
+        };
+        let json = serde_json::to_string(&p).expect("serialises");
+        let digest = Sha256::digest(json.as_bytes());
+        digest.iter().map(|b| format!("{b:02x}")).collect()
+    }
+
+    /// The default specimen seeds of the file.
+    pub fn default_seeds(&self) -> std::ops::RangeInclusive<u64> {
+        self.ensemble.first_seed..=self.ensemble.first_seed + self.ensemble.specimens - 1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+[ensemble]
+name = "t"
+[geometry]
+shape = "disc"
+dx = 0.005
+diameter = 0.1
+thickness = 0.02
+[material]
+model = "elastic"
+bulk = 14.15e9
+shear = 12.92e9
+[run]
+end_time = 1e-4
+output_interval = 1e-5
+"#;
+
+    #[test]
+    fn minimal_file_parses_with_defaults() {
+        let e = Ensemble::parse(MINIMAL).unwrap();
+        assert_eq!(e.ensemble.seed, 2026);
+        assert_eq!(e.impact.speed, 15.0);
+        assert_eq!(e.heterogeneity, Heterogeneity::None);
+        assert_eq!(e.default_seeds(), 1..=100);
+        assert_eq!(e.physics_hash().len(), 64);
+    }
+
+    fn bad(edit: impl Fn(&str) -> String) -> String {
+        Ensemble::parse(&edit(MINIMAL)).unwrap_err().0
+    }
+
+    #[test]
+    fn bad_input_names_the_field() {
+        let e = bad(|s| s.replace("dx = 0.005", "dx = 0.0"));
+        assert_eq!(e, "geometry.dx: must be a positive number, got 0");
+        let e = bad(|s| s.replace("[run]", "[run]\ncfl = 0.3"));
+        assert!(
+            e.contains("unknown field `cfl`") && e.contains("line"),
+            "{e}"
+        );
+        let e = bad(|s| s.replace("end_time = 1e-4", "end_time = 1e-4\noutput_interval = 2"));
+        assert!(
+            e.contains("duplicate key") || e.contains("output_interval"),
+            "{e}"
+        );
+        let e = bad(|s| format!("{s}\n[solver]\ncfl = -1\n"));
+        assert_eq!(e, "solver.cfl: must be in (0, 1], got -1");
+        let e = bad(|s| s.replace("model = \"elastic\"", "model = \"steel\""));
+        assert!(
+            e.starts_with("material.model: unknown model \"steel\""),
+            "{e}"
+        );
+        let e = bad(|s| s.replace("shear = 12.92e9", "shear = 12.92e9\ncolour = 1"));
+        assert!(e.starts_with("material: ") && e.contains("colour"), "{e}");
+        let e = bad(|s| s.replace("thickness = 0.02", "thickness = 0.02\nlength = 1"));
+        assert_eq!(
+            e,
+            "geometry.length: not a parameter of shape = \"disc\" (it takes diameter, thickness)"
+        );
+        let e = bad(|s| s.replace("name = \"t\"", "name = \"a/b\""));
+        assert!(e.starts_with("ensemble.name:"), "{e}");
+        let e = bad(|s| {
+            format!("{s}\n[heterogeneity]\ndistribution = \"uniform\"\nlow = 0.0\nhigh = -1.0\n")
+        });
+        assert!(e.starts_with("heterogeneity.high"), "{e}");
+        let e = bad(|s| s.replace("[ensemble]", "[ensembel]"));
+        assert!(e.contains("unknown field `ensembel`"), "{e}");
+        let e = bad(|s| s.replace("output_interval = 1e-5", "output_interval = 1e-3"));
+        assert!(e.starts_with("run.output_interval"), "{e}");
+        let e = bad(|s| s.replace("shape = \"disc\"", "shape = \"disk\""));
+        assert!(
+            e.starts_with("geometry.shape: unknown shape \"disk\""),
+            "{e}"
+        );
+        let e = bad(|s| s.replace("[geometry]", "[geometry\n"));
+        assert!(e.contains("line"), "syntax error without a line: {e}");
+        assert!(!e.contains('\n'));
+    }
+
+    #[test]
+    fn physics_hash_ignores_specimen_count_but_not_physics() {
+        let a = Ensemble::parse(MINIMAL).unwrap();
+        let b = Ensemble::parse(&MINIMAL.replace("name = \"t\"", "name = \"t\"\nspecimens = 7"))
+            .unwrap();
+        let c = Ensemble::parse(&MINIMAL.replace("bulk = 14.15e9", "bulk = 14.2e9")).unwrap();
+        assert_eq!(a.physics_hash(), b.physics_hash());
+        assert_ne!(a.physics_hash(), c.physics_hash());
+    }
+}

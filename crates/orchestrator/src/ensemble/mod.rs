@@ -1,0 +1,11 @@
+//! The ensemble engine: the ensemble file, one specimen, the seed sweep on a thread pool, the
+//! stop rule, progress, and the output folder with its manifest, shards and lock.
+
+pub mod config;
+pub mod folder;
+pub mod progress;
+pub mod result;
+pub mod runner;
+pub mod seeds;
+pub mod specimen;
+pub mod stop_rule;

@@ -1,0 +1,74 @@
+//! What one specimen produced: its row of `specimens.parquet` and its time series — what a
+//! shard file holds. The rows themselves and their layouts are in [`crate::tables`]; every
+//! metric is computed by its entry in the registry ([`crate::tables::metrics`]).
+
+use serde::{Deserialize, Serialize};
+use sphmc_solver::run::RunOutcome;
+
+use crate::tables::{MetricValues, SpecimenRow, Status, TimeSeriesRow, Variant};
+
+/// Everything one specimen produced: its table row and its time series.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SpecimenResult {
+    pub row: SpecimenRow,
+    pub series: Vec<TimeSeriesRow>,
+}
+
+impl SpecimenResult {
+    /// From a solver outcome: status "ok", or "unstable" with the solver's reason.
+    pub fn from_outcome(
+        seed: i64,
+        variant: Variant,
+        n_particles: usize,
+        mass_digest: &str,
+        outcome: &RunOutcome,
+        wall_seconds: f64,
+    ) -> SpecimenResult {
+        let (status, message) = match &outcome.error {
+            None => (Status::Ok, String::new()),
+            Some(e) => (Status::Unstable, e.to_string()),
+        };
+        let row = SpecimenRow {
+            seed,
+            variant,
+            status,
+            message,
+            n_particles: n_particles as i64,
+            steps: outcome.steps as i64,
+            end_time_s: outcome.end_time,
+            wall_seconds,
+            mass_digest: mass_digest.to_string(),
+            metrics: MetricValues::of_outcome(outcome),
+        };
+        let series = outcome
+            .series
+            .iter()
+            .map(|s| TimeSeriesRow::from_sample(seed, variant, s))
+            .collect();
+        SpecimenResult { row, series }
+    }
+
+    /// A specimen that could not be run at all (status "error", every metric null).
+    pub fn failed_to_run(
+        seed: i64,
+        variant: Variant,
+        message: String,
+        wall_seconds: f64,
+    ) -> SpecimenResult {
+        SpecimenResult {
+            row: SpecimenRow {
+                seed,
+                variant,
+                status: Status::Error,
+                message,
+                n_particles: 0,
+                steps: 0,
+                end_time_s: 0.0,
+                wall_seconds,
+                mass_digest: String::new(),
+                metrics: MetricValues::missing(),
+            },
+            series: Vec::new(),
+        }
+    }
+}

@@ -1,0 +1,167 @@
+//! One specimen: a pure function of (ensemble file, seed).
+//!
+//! The lattice comes from the geometry; the masses from the heterogeneity law with the
+//! specimen's own generator, seeded from (ensemble seed, specimen seed) alone; the body is
+//! placed on the floor and given the impact velocity, then run to the end time. Nothing here
+//! depends on the thread count or on which other specimens run beside it.
+
+use crate::ensemble::config::{Ensemble, MaterialModel};
+use crate::ensemble::result::SpecimenResult;
+use crate::tables::Variant;
+use sphmc_solver::heterogeneity::{Heterogeneity, mass_digest_hex, particle_masses, specimen_rng};
+use sphmc_solver::material::Material;
+use sphmc_solver::particles::Particles;
+use sphmc_solver::run::{RunOutcome, RunPlan, SpecimenMetrics, TimeSample, run};
+use sphmc_solver::{Simulation, Vec3};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::time::Instant;
+
+/// Which specimen: the homogeneous baseline, or heterogeneous specimen `seed`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum SpecimenId {
+    Homogeneous,
+    Heterogeneous(u64),
+}
+
+impl SpecimenId {
+    /// The table's seed column: 0 for the baseline.
+    pub fn seed(&self) -> i64 {
+        match self {
+            SpecimenId::Homogeneous => 0,
+            SpecimenId::Heterogeneous(s) => *s as i64,
+        }
+    }
+    pub fn variant(&self) -> Variant {
+        match self {
+            SpecimenId::Homogeneous => Variant::Homogeneous,
+            SpecimenId::Heterogeneous(_) => Variant::Heterogeneous,
+        }
+    }
+    /// A short label ("homogeneous", "seed 7").
+    pub fn label(&self) -> String {
+        match self {
+            SpecimenId::Homogeneous => "homogeneous".into(),
+            SpecimenId::Heterogeneous(s) => format!("seed {s}"),
+        }
+    }
+}
+
+/// The particle lattice (creation order) and masses of a specimen.
+pub fn lattice_and_masses(ens: &Ensemble, id: SpecimenId) -> Result<(Vec<Vec3>, Vec<f64>), String> {
+    let dx = ens.geometry.dx;
+    let x = ens.geometry().lattice(dx).map_err(|e| e.to_string())?;
+    let rho0 = ens.material.density();
+    let (law, seed) = match id {
+        SpecimenId::Homogeneous => (Heterogeneity::None, 0),
+        SpecimenId::Heterogeneous(s) => (ens.heterogeneity.clone(), s),
+    };
+    let mut rng = specimen_rng(ens.ensemble.seed, seed);
+    let m = particle_masses(&law, &x, dx, rho0, &mut rng).map_err(|e| e.to_string())?;
+    Ok((x, m))
+}
+
+/// What the caller sees at every output time (for snapshots and progress).
+pub struct Observation<'a> {
+    pub id: SpecimenId,
+    pub particles: &'a Particles,
+    pub sample: &'a TimeSample,
+    pub dx: f64,
+}
+
+/// A finished specimen: its table row and time series, its full metrics (with the list of
+/// cracks), and its final particles (for pictures).
+pub struct SpecimenRun {
+    pub result: SpecimenResult,
+    pub metrics: Option<SpecimenMetrics>,
+    pub particles: Option<Particles>,
+}
+
+/// Run one specimen to the end time. Never panics: a set-up error or a panic inside the
+/// solver becomes a row with status "error", an instability one with status "unstable".
+pub fn run_specimen(
+    ens: &Ensemble,
+    id: SpecimenId,
+    observe: &mut dyn FnMut(&Observation) -> bool,
+) -> SpecimenRun {
+    let start = Instant::now();
+    let outcome = catch_unwind(AssertUnwindSafe(|| run_inner(ens, id, observe)));
+    let secs = start.elapsed().as_secs_f64();
+    match outcome {
+        Ok(Ok((outcome, particles, digest))) => SpecimenRun {
+            result: SpecimenResult::from_outcome(
+                id.seed(),
+                id.variant(),
+                particles.len(),
+                &digest,
+                &outcome,
+                secs,
+            ),
+            metrics: Some(outcome.metrics),
+            particles: Some(particles),
+        },
+        Ok(Err(msg)) => SpecimenRun {
+            result: SpecimenResult::failed_to_run(id.seed(), id.variant(), msg, secs),
+            metrics: None,
+            particles: None,
+        },
+        Err(panic) => {
+            let msg = sphmc_solver::guard::panic_message(panic.as_ref());
+            SpecimenRun {
+                result: SpecimenResult::failed_to_run(
+                    id.seed(),
+                    id.variant(),
+                    format!("panicked: {msg}"),
+                    secs,
+                ),
+                metrics: None,
+                particles: None,
+            }
+        }
+    }
+}
+
+fn run_inner(
+    ens: &Ensemble,
+    id: SpecimenId,
+    observe: &mut dyn FnMut(&Observation) -> bool,
+) -> Result<(RunOutcome, Particles, String), String> {
+    let (x, m) = lattice_and_masses(ens, id)?;
+    let digest = mass_digest_hex(&m);
+    match ens.resolve_material().map_err(|e| e.0)? {
+        MaterialModel::Elastic(mat) => run_material(ens, id, mat, x, m, observe),
+        MaterialModel::Cscm(mat) => run_material(ens, id, *mat, x, m, observe),
+    }
+    .map(|(o, p)| (o, p, digest))
+}
+
+fn run_material<M: Material>(
+    ens: &Ensemble,
+    id: SpecimenId,
+    material: M,
+    x: Vec<Vec3>,
+    m: Vec<f64>,
+    observe: &mut dyn FnMut(&Observation) -> bool,
+) -> Result<(RunOutcome, Particles), String> {
+    let dx = ens.geometry.dx;
+    let floor = Some(ens.floor).filter(|f| f.enabled);
+    let gravity = Vec3::new(0.0, 0.0, -ens.impact.gravity);
+    let mut sim = Simulation::new(material, x, m, dx, ens.solver.clone(), floor, gravity)
+        .map_err(|e| e.to_string())?;
+    sim.place_on_floor(ens.impact.gap);
+    let v = Vec3::new(0.0, 0.0, -ens.impact.speed);
+    sim.set_velocity(|_| v);
+    let plan = RunPlan {
+        end_time: ens.run.end_time,
+        output_interval: ens.run.output_interval,
+        thresholds: ens.metrics.clone(),
+    };
+    let outcome = run(&mut sim, &plan, |s, sample| {
+        observe(&Observation {
+            id,
+            particles: &s.p,
+            sample,
+            dx,
+        })
+    });
+    Ok((outcome, sim.p))
+}

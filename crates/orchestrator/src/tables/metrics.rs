@@ -1,0 +1,494 @@
+//! The metric registry: every per-specimen result column of `specimens.parquet` after the
+//! specimen's identity, declared once — name, unit, role, meaning, how the stop rule and the
+//! statistics treat it, and how it is computed from the solver's outcome.
+//!
+//! Everything else reads this list: the table layout (schema, writer, reader, column docs
+//! and so README's column table), the shard files, `--until` (the names it accepts), the
+//! statistics and the report (which columns are summarised, with what labels). Adding a
+//! metric is one entry in [`ENTRIES`] plus its computation in the solver (definitions of the
+//! metrics: `docs/metrics.md`).
+
+use serde::Serialize;
+use sphmc_solver::run::RunOutcome;
+
+/// What a column is to the statistics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    /// A physical outcome of the drop test, compared with the homogeneous baseline (`metric`
+    /// in the summary files, as it always was).
+    #[serde(rename = "metric")]
+    Outcome,
+    /// A numerical-quality check of the run (balance errors): summarised the same way so that
+    /// a drifting ensemble shows, but not part of the conclusion.
+    Quality,
+    /// Whether the failure event happened: summarised as the failure probability.
+    Event,
+    /// The time of the failure event, censored at the end time: summarised by the
+    /// Kaplan–Meier curve, never as a mean.
+    Censored,
+}
+
+impl Role {
+    /// The value of the `role` column of `summary.parquet`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Role::Outcome => "metric",
+            Role::Quality => "quality",
+            Role::Event => "event",
+            Role::Censored => "censored",
+        }
+    }
+
+    /// Summarised metric by metric (mean, intervals, tests against the baseline)?
+    pub fn summarised(&self) -> bool {
+        matches!(self, Role::Outcome | Role::Quality)
+    }
+}
+
+/// The column type of a metric.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A count: Int64, null when the specimen has no value (status "error").
+    Count,
+    /// A real number in SI units: Float64, null when there is no (finite) value.
+    Real,
+    /// A yes/no outcome: Boolean, never null (false for a specimen without a value).
+    Flag,
+}
+
+/// One metric's value in one row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    Count(Option<i64>),
+    Real(Option<f64>),
+    Flag(bool),
+}
+
+impl Value {
+    /// The value of a specimen that has none (could not be run).
+    pub fn missing(kind: Kind) -> Value {
+        match kind {
+            Kind::Count => Value::Count(None),
+            Kind::Real => Value::Real(None),
+            Kind::Flag => Value::Flag(false),
+        }
+    }
+
+    /// A real number; NaN and infinities (which no reader can compare) become null.
+    pub fn real(v: f64) -> Value {
+        Value::Real(v.is_finite().then_some(v))
+    }
+
+    /// The value as a number for the statistics (a flag is 0 or 1); `None` when null.
+    pub fn as_f64(&self) -> Option<f64> {
+        match *self {
+            Value::Count(c) => c.map(|c| c as f64),
+            Value::Real(r) => r,
+            Value::Flag(b) => Some(f64::from(u8::from(b))),
+        }
+    }
+
+    pub fn kind(&self) -> Kind {
+        match self {
+            Value::Count(_) => Kind::Count,
+            Value::Real(_) => Kind::Real,
+            Value::Flag(_) => Kind::Flag,
+        }
+    }
+}
+
+/// One metric.
+#[derive(Clone, Copy, Debug)]
+pub struct Metric {
+    /// The column of `specimens.parquet` (and the key in shard files and `--until`).
+    pub column: &'static str,
+    /// A short label (at most [`LABEL_WIDTH`] characters) for the terminal table.
+    pub label: &'static str,
+    /// The full name, for figures and the report.
+    pub name: &'static str,
+    /// SI unit of the values: `count` for counts, `1` for dimensionless ratios.
+    pub unit: &'static str,
+    pub role: Role,
+    pub kind: Kind,
+    /// `--until` may stop on its mean (a numeric, uncensored outcome whose relative
+    /// precision means something).
+    pub stop_rule: bool,
+    /// Unit and meaning, as the table's column documentation (README's column table).
+    pub doc: &'static str,
+    /// The value of a finished (ok or unstable) specimen.
+    pub compute: fn(&RunOutcome) -> Value,
+}
+
+/// Widest [`Metric::label`] (the terminal table's first column).
+pub const LABEL_WIDTH: usize = 20;
+
+/// Number of metrics in a normal build.
+const N: usize = 23;
+
+/// The metrics, in column order.
+const ENTRIES: [Metric; N] = [
+    Metric {
+        column: "crack_count",
+        label: "cracks",
+        name: "number of cracks",
+        unit: "count",
+        role: Role::Outcome,
+        kind: Kind::Count,
+        stop_rule: true,
+        doc: "Cracks at the end: connected components of cracked, non-crushed particles \
+            (initial distance <= 1.5 dx) of at least min_crack_particles.",
+        compute: |o| Value::Count(Some(o.metrics.crack_count as i64)),
+    },
+    Metric {
+        column: "cracked_particles",
+        label: "cracked particles",
+        name: "cracked particles",
+        unit: "count",
+        role: Role::Outcome,
+        kind: Kind::Count,
+        stop_rule: true,
+        doc: "Particles with brittle damage >= crack_threshold that are not crushed, at the \
+            end.",
+        compute: |o| Value::Count(Some(o.metrics.cracked_particles as i64)),
+    },
+    Metric {
+        column: "crushed_particles",
+        label: "crushed particles",
+        name: "crushed particles",
+        unit: "count",
+        role: Role::Outcome,
+        kind: Kind::Count,
+        stop_rule: true,
+        doc: "Particles with ductile damage >= crush_threshold, at the end.",
+        compute: |o| Value::Count(Some(o.metrics.crushed_particles as i64)),
+    },
+    Metric {
+        column: "crushed_volume_m3",
+        label: "crushed volume",
+        name: "crushed volume",
+        unit: "m^3",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Crushed particles times the particle volume V0, m^3.",
+        compute: |o| Value::real(o.metrics.crushed_volume_m3),
+    },
+    Metric {
+        column: "crushed_mass_kg",
+        label: "crushed mass",
+        name: "crushed mass",
+        unit: "kg",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Mass of the crushed particles, kg.",
+        compute: |o| Value::real(o.metrics.crushed_mass_kg),
+    },
+    Metric {
+        column: "failed",
+        label: "failed",
+        name: "through crack formed",
+        unit: "1",
+        role: Role::Event,
+        kind: Kind::Flag,
+        stop_rule: false,
+        doc: "A through crack formed before the end time (false when censored).",
+        compute: |o| Value::Flag(o.metrics.failed),
+    },
+    Metric {
+        column: "failure_time_s",
+        label: "failure time",
+        name: "time of the first through crack",
+        unit: "s",
+        role: Role::Censored,
+        kind: Kind::Real,
+        stop_rule: false,
+        doc: "First output time with a through crack, s; null when censored (failed = \
+            false): treat as censored data, do not drop.",
+        compute: |o| Value::Real(o.metrics.failure_time_s),
+    },
+    Metric {
+        column: "damage_onset_time_s",
+        label: "damage onset time",
+        name: "time of damage onset",
+        unit: "s",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        // Censored when damage never reaches the onset threshold: its plain mean is biased.
+        stop_rule: false,
+        doc: "First output time at which any particle's damage reached onset_threshold, s; \
+            null when it never did.",
+        compute: |o| Value::Real(o.metrics.damage_onset_time_s),
+    },
+    Metric {
+        column: "peak_wall_force_n",
+        label: "peak wall force",
+        name: "peak wall force",
+        unit: "N",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Largest interval-mean vertical wall force, N.",
+        compute: |o| Value::real(o.metrics.peak_wall_force_n),
+    },
+    Metric {
+        column: "peak_wall_force_time_s",
+        label: "peak force time",
+        name: "time of the peak wall force",
+        unit: "s",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Time of the peak wall force, s.",
+        compute: |o| Value::real(o.metrics.peak_wall_force_time_s),
+    },
+    Metric {
+        column: "rebound_velocity_m_per_s",
+        label: "rebound velocity",
+        name: "rebound velocity of the centre of mass",
+        unit: "m/s",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Vertical centre-of-mass velocity at the end, m/s (positive: rebounding).",
+        compute: |o| Value::real(o.metrics.rebound_velocity_m_per_s),
+    },
+    Metric {
+        column: "kinetic_energy_j",
+        label: "kinetic energy",
+        name: "final kinetic energy",
+        unit: "J",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Kinetic energy at the end, J.",
+        compute: |o| Value::real(o.metrics.kinetic_energy_j),
+    },
+    Metric {
+        column: "internal_energy_j",
+        label: "internal energy",
+        name: "final internal energy",
+        unit: "J",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Internal (strain) energy at the end, J.",
+        compute: |o| Value::real(o.metrics.internal_energy_j),
+    },
+    Metric {
+        column: "dissipated_energy_j",
+        label: "dissipated energy",
+        name: "dissipated energy",
+        unit: "J",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Energy dissipated by viscosity, artificial stress and the wall up to the end, J.",
+        compute: |o| Value::real(o.metrics.dissipated_energy_j),
+    },
+    Metric {
+        column: "energy_balance_error",
+        label: "energy balance err.",
+        name: "energy balance error",
+        unit: "1",
+        role: Role::Quality,
+        kind: Kind::Real,
+        stop_rule: false,
+        doc: "(E(t_end) - E(0)) / E(0) of the total energy ledger, dimensionless.",
+        compute: |o| Value::real(o.metrics.energy_balance_error),
+    },
+    Metric {
+        column: "impulse_balance_error",
+        label: "impulse balance err.",
+        name: "impulse balance error",
+        unit: "1",
+        role: Role::Quality,
+        kind: Kind::Real,
+        stop_rule: false,
+        doc: "|dp - gravity impulse - wall impulse| / |dp| over the run, dimensionless; null \
+            when the run stopped unstable.",
+        compute: |o| Value::Real(o.metrics.impulse_balance_error.filter(|v| v.is_finite())),
+    },
+    Metric {
+        column: "fragment_count",
+        label: "fragments",
+        name: "number of fragments",
+        unit: "count",
+        role: Role::Outcome,
+        kind: Kind::Count,
+        stop_rule: true,
+        doc: "Fragments at the end: connected components of intact particles of at least \
+            min_crack_particles.",
+        compute: |o| Value::Count(Some(o.metrics.fragment_count as i64)),
+    },
+    Metric {
+        column: "largest_fragment_mass_fraction",
+        label: "largest fragment",
+        name: "mass fraction of the largest fragment",
+        unit: "1",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Mass of the largest fragment over the body's mass, in [0, 1] (0 if none).",
+        compute: |o| Value::real(o.metrics.largest_fragment_mass_fraction),
+    },
+    Metric {
+        column: "max_damage",
+        label: "max damage",
+        name: "largest damage of a particle",
+        unit: "1",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Largest scalar damage max(d_brittle, d_ductile) of any particle at the end, in \
+            [0, 1].",
+        compute: |o| Value::real(o.metrics.max_damage),
+    },
+    Metric {
+        column: "mean_damage",
+        label: "mean damage",
+        name: "mean damage",
+        unit: "1",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Mean scalar damage over the particles at the end, in [0, 1].",
+        compute: |o| Value::real(o.metrics.mean_damage),
+    },
+    Metric {
+        column: "largest_crack_particles",
+        label: "largest crack size",
+        name: "particles in the largest crack",
+        unit: "count",
+        role: Role::Outcome,
+        kind: Kind::Count,
+        stop_rule: true,
+        doc: "Particles in the largest crack (0 if none).",
+        compute: |o| {
+            Value::Count(Some(
+                o.metrics.cracks.first().map_or(0, |c| c.particles as i64),
+            ))
+        },
+    },
+    Metric {
+        column: "largest_crack_extent_fraction",
+        label: "largest crack extent",
+        name: "extent of the largest crack over the height",
+        unit: "1",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        stop_rule: true,
+        doc: "Extent of the largest crack along the impact direction over the body's height \
+            (0 if none).",
+        compute: |o| {
+            Value::Real(Some(
+                o.metrics.cracks.first().map_or(0.0, |c| c.extent_fraction),
+            ))
+        },
+    },
+    Metric {
+        column: "largest_crack_mean_x_m",
+        label: "largest crack x",
+        name: "position x of the largest crack",
+        unit: "m",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        // A mean position near the mid-plane (0) has no meaningful relative precision.
+        stop_rule: false,
+        doc: "Mean horizontal position of the largest crack relative to the vertical \
+            mid-plane, m; null if there is no crack.",
+        compute: |o| Value::Real(o.metrics.cracks.first().map(|c| c.mean_x_m)),
+    },
+];
+
+/// A metric that exists only in this crate's unit tests: the proof that an entry in the
+/// registry alone reaches the tables, the shards, the stop rule and the statistics.
+#[cfg(test)]
+pub const TEST_METRIC: Metric = Metric {
+    column: "test_particles_squared",
+    label: "test metric",
+    name: "particles squared (test only)",
+    unit: "count",
+    role: Role::Outcome,
+    kind: Kind::Count,
+    stop_rule: true,
+    doc: "Test builds only: the number of cracked particles squared.",
+    compute: |o| {
+        let n = o.metrics.cracked_particles as i64;
+        Value::Count(Some(n * n))
+    },
+};
+
+#[cfg(test)]
+const ALL: [Metric; N + 1] = {
+    let mut all = [TEST_METRIC; N + 1];
+    let mut i = 0;
+    while i < N {
+        all[i] = ENTRIES[i];
+        i += 1;
+    }
+    all
+};
+
+/// Every metric, in column order.
+#[cfg(not(test))]
+pub const METRICS: &[Metric] = &ENTRIES;
+/// Every metric, in column order (with [`TEST_METRIC`] last in test builds).
+#[cfg(test)]
+pub const METRICS: &[Metric] = &ALL;
+
+/// The position of a metric in [`METRICS`] (and in a row's values).
+pub fn index(column: &str) -> Option<usize> {
+    METRICS.iter().position(|m| m.column == column)
+}
+
+/// The definition of a metric.
+pub fn metric(column: &str) -> Option<&'static Metric> {
+    METRICS.iter().find(|m| m.column == column)
+}
+
+/// The metrics summarised one by one (outcomes and quality checks), in column order.
+pub fn summarised() -> impl Iterator<Item = &'static Metric> {
+    METRICS.iter().filter(|m| m.role.summarised())
+}
+
+/// The metrics `--until` accepts, in column order.
+pub fn stop_rule_metrics() -> impl Iterator<Item = &'static Metric> {
+    METRICS.iter().filter(|m| m.stop_rule)
+}
+
+/// The metrics whose convergence the report plots: the crack count, the crushed volume and
+/// the largest fragment (the paper's outcomes: cracking, crushing, break-up).
+pub const CONVERGENCE_PLOTS: [&str; 3] = [
+    "crack_count",
+    "crushed_volume_m3",
+    "largest_fragment_mass_fraction",
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn entries_are_consistent() {
+        let mut seen = std::collections::BTreeSet::new();
+        for m in METRICS {
+            assert!(seen.insert(m.column), "{} twice", m.column);
+            assert!(m.label.chars().count() <= LABEL_WIDTH, "{}", m.label);
+            assert!(!m.doc.is_empty() && !m.name.is_empty(), "{}", m.column);
+            // Only uncensored numeric outcomes may drive the stop rule.
+            if m.stop_rule {
+                assert_eq!(m.role, Role::Outcome, "{}", m.column);
+                assert_ne!(m.kind, Kind::Flag, "{}", m.column);
+            }
+            if m.kind == Kind::Count {
+                assert_eq!(m.unit, "count", "{}", m.column);
+            }
+        }
+        for c in CONVERGENCE_PLOTS {
+            assert!(metric(c).is_some_and(|m| m.role.summarised()), "{c}");
+        }
+        assert_eq!(METRICS.last().unwrap().column, TEST_METRIC.column);
+    }
+}
