@@ -127,10 +127,13 @@ fn named_paths(code: &str, here: &[String]) -> Vec<Vec<String>> {
                     break;
                 }
                 depth -= 1;
-            } else if depth == 0 && !(ident(c) || c == ':') {
-                break;
-            } else if depth > 0 && !(ident(c) || c == ':' || c == ',' || c.is_whitespace()) {
-                break;
+            } else {
+                // Outside a group a path is identifiers and `::`; inside one also `,` and
+                // white space.
+                let in_group = depth > 0 && (c == ',' || c.is_whitespace());
+                if !(ident(c) || c == ':' || in_group) {
+                    break;
+                }
             }
             j += 1;
         }

@@ -153,7 +153,7 @@ fn series(rows: &[SpecimenRow]) -> Vec<TimeSeriesRow> {
             let cracked = (600.0 * (t / END_TIME_S).sqrt()) as i64;
             out.push(TimeSeriesRow {
                 seed: r.seed,
-                variant: r.variant.clone(),
+                variant: r.variant,
                 t_s: t,
                 step: (k as i64) * 410,
                 kinetic_energy_j: 31.0 * (-t / 2.0e-4).exp() * n() + 0.9,

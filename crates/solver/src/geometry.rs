@@ -165,7 +165,7 @@ impl Geometry {
                 positive("thickness", thickness)?;
                 let n = cells("diameter", d, dx)?;
                 let ny = cells("thickness", thickness, dx)?;
-                guard_count(n * n * ny)?;
+                guard_count(&[n, n, ny])?;
                 let r2 = (0.5 * d) * (0.5 * d);
                 for z in centres(n, dx) {
                     for y in centres(ny, dx) {
@@ -183,7 +183,7 @@ impl Geometry {
                     .zip(size)
                     .map(|(f, s)| positive(f, s).and_then(|s| cells(f, s, dx)))
                     .collect::<Result<_, _>>()?;
-                guard_count(n[0] * n[1] * n[2])?;
+                guard_count(&n)?;
                 for z in centres(n[2], dx) {
                     for y in centres(n[1], dx) {
                         for x in centres(n[0], dx) {
@@ -195,7 +195,7 @@ impl Geometry {
             Geometry::Bar { length, width } => {
                 let nl = cells("length", positive("length", length)?, dx)?;
                 let nw = cells("width", positive("width", width)?, dx)?;
-                guard_count(nl * nw * nw)?;
+                guard_count(&[nl, nw, nw])?;
                 for z in centres(nl, dx) {
                     for y in centres(nw, dx) {
                         for x in centres(nw, dx) {
@@ -211,7 +211,7 @@ impl Geometry {
             } => {
                 let nd = cells("diameter", positive("diameter", diameter)?, dx)?;
                 let nl = cells("length", positive("length", length)?, dx)?;
-                guard_count(nd * nd * nl)?;
+                guard_count(&[nd, nd, nl])?;
                 let r2 = (0.5 * diameter) * (0.5 * diameter);
                 let a = axis.index();
                 let mut dims = [nd; 3];
@@ -234,7 +234,7 @@ impl Geometry {
             }
             Geometry::Sphere { diameter } => {
                 let n = cells("diameter", positive("diameter", diameter)?, dx)?;
-                guard_count(n * n * n)?;
+                guard_count(&[n, n, n])?;
                 let r2 = (0.5 * diameter) * (0.5 * diameter);
                 for z in centres(n, dx) {
                     for y in centres(n, dx) {
@@ -259,12 +259,17 @@ impl Geometry {
     }
 }
 
-fn guard_count(n: usize) -> Result<(), GeometryError> {
-    if n > MAX_PARTICLES {
+/// Refuse a lattice whose bounding box holds more than [`MAX_PARTICLES`] points, before
+/// anything is allocated or looped over. The product is taken in f64 (exact far beyond the
+/// limit, and it cannot wrap as a `usize` product of three per-axis counts can).
+fn guard_count(cells: &[usize]) -> Result<(), GeometryError> {
+    let n: f64 = cells.iter().map(|&c| c as f64).product();
+    if n > MAX_PARTICLES as f64 {
         Err(GeometryError {
             field: "dx".into(),
             message: format!(
-                "the shape would need up to {n} particles (limit {MAX_PARTICLES}); make dx larger"
+                "the shape would need up to {} particles (limit {MAX_PARTICLES}); make dx larger",
+                crate::guard::short(n)
             ),
         })
     } else {

@@ -135,3 +135,23 @@ pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
         .unwrap_or_else(|| "unknown panic".into())
 }
+
+/// A number for a message: plain when it is short (`0.25`, `1264`), scientific when plain
+/// would be long (`1e308`, `6.4e19`, `5e-324`), so that no message line runs to hundreds of
+/// digits.
+pub fn short(v: f64) -> String {
+    let plain = format!("{v}");
+    if plain.len() <= 12 {
+        plain
+    } else {
+        let sci = format!("{v:e}");
+        // Keep at most 6 significant digits in the mantissa.
+        match sci.split_once('e') {
+            Some((m, e)) if m.len() > 8 => {
+                let m: f64 = m.parse().unwrap_or(f64::NAN);
+                format!("{}e{e}", (m * 1e5).round() / 1e5)
+            }
+            _ => sci,
+        }
+    }
+}

@@ -348,7 +348,7 @@ pub fn summarize(
         })
         .collect();
     // Largest first; ties keep the deterministic component order (stable sort).
-    cracks.sort_by(|a, b| b.particles.cmp(&a.particles));
+    cracks.sort_by_key(|c| std::cmp::Reverse(c.particles));
 
     let intact: Vec<bool> = states.iter().map(|s| *s == ParticleState::Intact).collect();
     let total_mass: f64 = masses.iter().sum();

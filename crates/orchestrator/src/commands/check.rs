@@ -1,9 +1,10 @@
 //! `sphmc check`: print the resolved set-up of an ensemble file and what a specimen costs.
 
 use crate::ensemble::config::{Ensemble, MaterialModel};
-use crate::ensemble::specimen::{SpecimenId, lattice_and_masses};
+use crate::ensemble::material::UseMaterial;
+use crate::ensemble::specimen::{SpecimenId, lattice_and_masses, simulation};
+use sphmc_solver::Vec3;
 use sphmc_solver::material::Material;
-use sphmc_solver::{Simulation, Vec3};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -66,28 +67,8 @@ pub fn run(ens: &Ensemble, calibrate: bool) -> Result<String, String> {
     writeln!(s, "solver            {:?}", ens.solver).unwrap();
     writeln!(s, "metrics           {:?}", ens.metrics).unwrap();
     let material = ens.resolve_material().map_err(|e| e.0)?;
-    let (c0, rho0) = match &material {
-        MaterialModel::Elastic(el) => {
-            writeln!(s, "material          elastic: rho {} kg/m3, K {:.4e} Pa, G {:.4e} Pa (E {:.4e} Pa, nu {:.4})", el.rho0, el.bulk, el.shear, el.young(), el.poisson()).unwrap();
-            (el.wave_speed(el.rho0), el.rho0)
-        }
-        MaterialModel::Cscm(c) => {
-            writeln!(
-                s,
-                "material          CSCM (LS-DYNA MAT_159), parameters resolved in SI:"
-            )
-            .unwrap();
-            for r in c.rows() {
-                writeln!(
-                    s,
-                    "  {:<8} {:>14.6e} {:<8} {}",
-                    r.name, r.value, r.unit, r.source
-                )
-                .unwrap();
-            }
-            (c.wave_speed(c.density()), c.density())
-        }
-    };
+    s.push_str(&material.describe());
+    let (c0, rho0) = (material.wave_speed(), material.density());
     let h0 = ens.solver.h_factor * dx;
     let dt0 = ens.solver.cfl * h0 / (c0 + ens.impact.speed);
     let steps = (ens.run.end_time / dt0).ceil();
@@ -126,34 +107,27 @@ fn calibration_rate(
     x: Vec<Vec3>,
     m: Vec<f64>,
 ) -> Result<f64, String> {
-    fn go<M: Material>(ens: &Ensemble, mat: M, x: Vec<Vec3>, m: Vec<f64>) -> Result<f64, String> {
-        let floor = Some(ens.floor).filter(|f| f.enabled);
-        let mut sim = Simulation::new(
-            mat,
-            x,
-            m,
-            ens.geometry.dx,
-            ens.solver.clone(),
-            floor,
-            Vec3::new(0.0, 0.0, -ens.impact.gravity),
-        )
-        .map_err(|e| e.to_string())?;
-        sim.place_on_floor(ens.impact.gap);
-        let v = Vec3::new(0.0, 0.0, -ens.impact.speed);
-        sim.set_velocity(|_| v);
-        sim.step().map_err(|e| e.to_string())?; // set-up and first neighbour search
-        let t = Instant::now();
-        for _ in 0..CALIBRATION_STEPS {
-            sim.step().map_err(|e| e.to_string())?;
+    /// Particle-steps per second of [`CALIBRATION_STEPS`] steps after the first.
+    struct Calibrate<'a> {
+        ens: &'a Ensemble,
+        x: Vec<Vec3>,
+        m: Vec<f64>,
+    }
+    impl UseMaterial for Calibrate<'_> {
+        type Output = Result<f64, String>;
+        fn with<M: Material>(self, material: M) -> Result<f64, String> {
+            let mut sim = simulation(self.ens, material, self.x, self.m)?;
+            sim.step().map_err(|e| e.to_string())?; // set-up and first neighbour search
+            let t = Instant::now();
+            for _ in 0..CALIBRATION_STEPS {
+                sim.step().map_err(|e| e.to_string())?;
+            }
+            Ok(sim.len() as f64 * CALIBRATION_STEPS as f64 / t.elapsed().as_secs_f64())
         }
-        Ok(sim.len() as f64 * CALIBRATION_STEPS as f64 / t.elapsed().as_secs_f64())
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .map_err(|e| e.to_string())?;
-    pool.install(|| match material {
-        MaterialModel::Elastic(el) => go(ens, *el, x, m),
-        MaterialModel::Cscm(c) => go(ens, (**c).clone(), x, m),
-    })
+    pool.install(|| material.clone().apply(Calibrate { ens, x, m }))
 }

@@ -169,7 +169,7 @@ pub fn execute(args: &MaterialArgs) -> Result<String, String> {
     let out = driver::run_with_probe(&material, &input, |s| material.probe(s))
         .map_err(|e| flag_error(&e.to_string()))?;
     if let Some(path) = &args.out {
-        write_csv(path, &out).map_err(|e| format!("--out {}: {e}", path.display()))?;
+        write_csv(path, &out).map_err(|e| format!("--out: {e}"))?;
     }
     if let Some(path) = &args.plot {
         write_plot(path, args, &input, &out)
@@ -305,7 +305,7 @@ fn json_report(
     })
 }
 
-fn write_csv(path: &Path, out: &DriverOutput<CscmState>) -> std::io::Result<()> {
+fn write_csv(path: &Path, out: &DriverOutput<CscmState>) -> Result<(), String> {
     let mut s = String::with_capacity(out.points.len() * 256);
     s.push_str(
         "step,time_s,eps_xx,eps_yy,eps_zz,eps_xy,eps_yz,eps_xz,\
@@ -325,7 +325,7 @@ fn write_csv(path: &Path, out: &DriverOutput<CscmState>) -> std::io::Result<()> 
             None => s.push_str(",,\n"),
         }
     }
-    std::fs::write(path, s)
+    crate::fsio::write_bytes(path, s.as_bytes())
 }
 
 /// The plotted component of a path (Voigt index) and its sign: the characteristic component,
@@ -375,85 +375,87 @@ fn write_plot(
     input: &DriverInput,
     out: &DriverOutput<CscmState>,
 ) -> Result<(), String> {
-    crate::pictures::face_map::ensure_font();
-    let e = |x: &dyn std::fmt::Display| x.to_string();
-    let root = BitMapBackend::new(path, (900, 800)).into_drawing_area();
-    root.fill(&WHITE).map_err(|x| e(&x))?;
-    let (upper, lower) = root.split_vertically(480);
-    let pts: Vec<(f64, f64)> = out.points.iter().map(|q| plotted(args.path, q)).collect();
-    let xr = range(pts.iter().map(|p| p.0));
-    let yr = range(pts.iter().map(|p| p.1));
-    let (xn, yn) = axis_names(args.path);
-    let confinement = if args.path == PathArg::TriaxialCompression {
-        format!(", P = {} MPa", input.confinement / 1e6)
-    } else {
-        String::new()
-    };
-    let title = format!(
-        "CSCM {}: f'c = {:.1} MPa, L = {} mm{confinement}",
-        args.path.kind().name(),
-        args.fc / 1e6,
-        args.element_size * 1e3,
-    );
-    let mut chart = ChartBuilder::on(&upper)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(xr.clone(), yr)
-        .map_err(|x| e(&x))?;
-    chart
-        .configure_mesh()
-        .x_desc(xn)
-        .y_desc(yn)
-        .draw()
-        .map_err(|x| e(&x))?;
-    chart
-        .draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2)))
-        .map_err(|x| e(&x))?;
-    let (_, sign) = plotted_component(args.path);
-    let peak = (sign * out.peak_strain, sign * out.peak_stress / 1e6);
-    chart
-        .draw_series(std::iter::once(Circle::new(peak, 5, RED.filled())))
-        .map_err(|x| e(&x))?;
+    crate::pictures::canvas::png(path, |tmp| {
+        crate::pictures::canvas::ensure_font();
+        let e = |x: &dyn std::fmt::Display| x.to_string();
+        let root = BitMapBackend::new(tmp, (900, 800)).into_drawing_area();
+        root.fill(&WHITE).map_err(|x| e(&x))?;
+        let (upper, lower) = root.split_vertically(480);
+        let pts: Vec<(f64, f64)> = out.points.iter().map(|q| plotted(args.path, q)).collect();
+        let xr = range(pts.iter().map(|p| p.0));
+        let yr = range(pts.iter().map(|p| p.1));
+        let (xn, yn) = axis_names(args.path);
+        let confinement = if args.path == PathArg::TriaxialCompression {
+            format!(", P = {} MPa", input.confinement / 1e6)
+        } else {
+            String::new()
+        };
+        let title = format!(
+            "CSCM {}: f'c = {:.1} MPa, L = {} mm{confinement}",
+            args.path.kind().name(),
+            args.fc / 1e6,
+            args.element_size * 1e3,
+        );
+        let mut chart = ChartBuilder::on(&upper)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(xr.clone(), yr)
+            .map_err(|x| e(&x))?;
+        chart
+            .configure_mesh()
+            .x_desc(xn)
+            .y_desc(yn)
+            .draw()
+            .map_err(|x| e(&x))?;
+        chart
+            .draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2)))
+            .map_err(|x| e(&x))?;
+        let (_, sign) = plotted_component(args.path);
+        let peak = (sign * out.peak_strain, sign * out.peak_stress / 1e6);
+        chart
+            .draw_series(std::iter::once(Circle::new(peak, 5, RED.filled())))
+            .map_err(|x| e(&x))?;
 
-    let mut dchart = ChartBuilder::on(&lower)
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(xr, 0.0..1.05)
-        .map_err(|x| e(&x))?;
-    dchart
-        .configure_mesh()
-        .x_desc(xn)
-        .y_desc("damage")
-        .draw()
-        .map_err(|x| e(&x))?;
-    let xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
-    dchart
-        .draw_series(LineSeries::new(
-            xs.iter().zip(&out.points).map(|(x, q)| (*x, q.d_brittle)),
-            RED.stroke_width(2),
-        ))
-        .map_err(|x| e(&x))?
-        .label("brittle")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
-    dchart
-        .draw_series(LineSeries::new(
-            xs.iter().zip(&out.points).map(|(x, q)| (*x, q.d_ductile)),
-            GREEN.stroke_width(2),
-        ))
-        .map_err(|x| e(&x))?
-        .label("ductile")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREEN));
-    dchart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|x| e(&x))?;
-    root.present().map_err(|x| e(&x))?;
-    Ok(())
+        let mut dchart = ChartBuilder::on(&lower)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(xr, 0.0..1.05)
+            .map_err(|x| e(&x))?;
+        dchart
+            .configure_mesh()
+            .x_desc(xn)
+            .y_desc("damage")
+            .draw()
+            .map_err(|x| e(&x))?;
+        let xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
+        dchart
+            .draw_series(LineSeries::new(
+                xs.iter().zip(&out.points).map(|(x, q)| (*x, q.d_brittle)),
+                RED.stroke_width(2),
+            ))
+            .map_err(|x| e(&x))?
+            .label("brittle")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        dchart
+            .draw_series(LineSeries::new(
+                xs.iter().zip(&out.points).map(|(x, q)| (*x, q.d_ductile)),
+                GREEN.stroke_width(2),
+            ))
+            .map_err(|x| e(&x))?
+            .label("ductile")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREEN));
+        dchart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|x| e(&x))?;
+        root.present().map_err(|x| e(&x))?;
+        Ok(())
+    })
 }
 
 #[cfg(test)]

@@ -52,7 +52,7 @@ impl SpecimenOptions {
     pub fn id(&self) -> Result<SpecimenId, String> {
         match (self.homogeneous, self.seed) {
             (true, None) => Ok(SpecimenId::Homogeneous),
-            (false, Some(s)) if s >= 1 && s <= crate::ensemble::config::MAX_SEED => {
+            (false, Some(s)) if (1..=crate::ensemble::config::MAX_SEED).contains(&s) => {
                 Ok(SpecimenId::Heterogeneous(s))
             }
             (false, Some(s)) => Err(format!(
@@ -116,11 +116,11 @@ pub fn run(opts: &SpecimenOptions) -> Result<String, String> {
     let progress = opts.progress;
     let end_time = ens.run.end_time;
     let run = run_specimen(&ens, id, &mut |o: &Observation| {
-        if let Some(s) = series.as_mut() {
-            if let Err(e) = s.write(o.sample.t_s, o.particles) {
-                snapshot_error = Some(e.to_string());
-                return false;
-            }
+        if let Some(s) = series.as_mut()
+            && let Err(e) = s.write(o.sample.t_s, o.particles)
+        {
+            snapshot_error = Some(e.to_string());
+            return false;
         }
         if progress {
             eprintln!(
@@ -281,14 +281,14 @@ pub fn run(opts: &SpecimenOptions) -> Result<String, String> {
 }
 
 fn check_writable_file(path: &Path) -> Result<(), String> {
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        if !parent.is_dir() {
-            return Err(format!(
-                "cannot write {}: folder {} does not exist",
-                path.display(),
-                parent.display()
-            ));
-        }
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
+        && !parent.is_dir()
+    {
+        return Err(format!(
+            "cannot write {}: folder {} does not exist",
+            path.display(),
+            parent.display()
+        ));
     }
     Ok(())
 }

@@ -9,31 +9,16 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use sphmc_solver::geometry::{Axis, Geometry};
 use sphmc_solver::heterogeneity::Heterogeneity;
-use sphmc_solver::material::Elastic;
-use sphmc_solver::material::cscm::{Cscm, CscmInput};
 use sphmc_solver::metrics::Thresholds;
 use sphmc_solver::{Floor, SolverSettings};
-use std::fmt;
 use std::path::Path;
 
 /// Largest seed: every reader (R's arrow reads Int64 as double) must hold it exactly.
 pub use crate::tables::MAX_SEED;
 
-/// An ensemble file that cannot be used.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ConfigError(pub String);
-
-impl fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for ConfigError {}
-
-fn err<T>(msg: impl Into<String>) -> Result<T, ConfigError> {
-    Err(ConfigError(msg.into()))
-}
+pub use crate::ensemble::input_error::ConfigError;
+use crate::ensemble::input_error::{err, one_line, positive};
+pub use crate::ensemble::material::{ElasticInput, MaterialInput, MaterialModel};
 
 /// `[ensemble]`: what the sweep is called and how it is seeded.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -143,103 +128,6 @@ impl GeometrySection {
     }
 }
 
-/// Elastic material (`model = "elastic"`): density and either (bulk, shear) or (young, poisson).
-#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct ElasticInput {
-    #[serde(default = "default_density")]
-    pub density: f64,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub bulk: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shear: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub young: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub poisson: Option<f64>,
-}
-
-fn default_density() -> f64 {
-    2400.0
-}
-
-impl ElasticInput {
-    pub fn resolve(&self) -> Result<Elastic, ConfigError> {
-        positive("material.density", self.density)?;
-        let m = match (self.bulk, self.shear, self.young, self.poisson) {
-            (Some(k), Some(g), None, None) => {
-                positive("material.bulk", k)?;
-                positive("material.shear", g)?;
-                Elastic::from_bulk_shear(self.density, k, g)
-            }
-            (None, None, Some(e), Some(nu)) => {
-                positive("material.young", e)?;
-                if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
-                    return err(format!("material.poisson: must be in (-1, 0.5), got {nu}"));
-                }
-                Elastic::from_young_poisson(self.density, e, nu)
-            }
-            _ => {
-                return err(
-                    "material: an elastic material needs either bulk and shear, or young and poisson (Pa)",
-                );
-            }
-        };
-        Ok(m)
-    }
-}
-
-/// The material of a specimen.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "model", rename_all = "lowercase")]
-pub enum MaterialInput {
-    Elastic(ElasticInput),
-    Cscm(CscmInput),
-}
-
-impl MaterialInput {
-    /// From the `[material]` table: `model = "elastic"` or `"cscm"` and that model's fields.
-    fn from_table(mut t: toml::Table) -> Result<MaterialInput, ConfigError> {
-        let model = match t.remove("model") {
-            Some(toml::Value::String(s)) => s,
-            Some(other) => {
-                return err(format!(
-                    "material.model: must be a string (\"elastic\" or \"cscm\"), got {other}"
-                ));
-            }
-            None => return err("material.model: required (\"elastic\" or \"cscm\")"),
-        };
-        let value = toml::Value::Table(t);
-        match model.as_str() {
-            "elastic" => value
-                .try_into()
-                .map(MaterialInput::Elastic)
-                .map_err(|e| ConfigError(format!("material: {}", one_line(&e.to_string())))),
-            "cscm" => value
-                .try_into()
-                .map(MaterialInput::Cscm)
-                .map_err(|e| ConfigError(format!("material: {}", one_line(&e.to_string())))),
-            other => err(format!(
-                "material.model: unknown model \"{other}\"; allowed: \"elastic\", \"cscm\""
-            )),
-        }
-    }
-
-    pub fn density(&self) -> f64 {
-        match self {
-            MaterialInput::Elastic(e) => e.density,
-            MaterialInput::Cscm(c) => c.density,
-        }
-    }
-}
-
-/// A material ready for the solver.
-#[derive(Clone, Debug)]
-pub enum MaterialModel {
-    Elastic(Elastic),
-    Cscm(Box<Cscm>),
-}
-
 /// `[impact]`: how the specimen meets the floor.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
@@ -344,32 +232,6 @@ struct Physics<'a> {
     metrics: &'a Thresholds,
 }
 
-/// TOML's errors span several lines (a source excerpt): keep them to one.
-fn one_line(s: &str) -> String {
-    let excerpt = |l: &str| {
-        // Source excerpt lines look like "15 | cfl = 3", "|" or "^^^".
-        let digits = l.chars().take_while(|c| c.is_ascii_digit()).count();
-        l.starts_with('|')
-            || l.chars().all(|c| c == '^' || c == ' ')
-            || (digits > 0 && l[digits..].trim_start().starts_with('|'))
-    };
-    let mut parts: Vec<&str> = s
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !excerpt(l))
-        .collect();
-    parts.dedup();
-    parts.join("; ")
-}
-
-fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        err(format!("{field}: must be a positive number, got {v}"))
-    }
-}
-
 impl Ensemble {
     /// Read and validate an ensemble file.
     pub fn load(path: &Path) -> Result<Ensemble, ConfigError> {
@@ -434,13 +296,25 @@ impl Ensemble {
         }
         positive("geometry.dx", self.geometry.dx)?;
         let geometry = self.geometry.to_geometry()?;
-        geometry
+        let lattice = geometry
             .lattice(self.geometry.dx)
             .map_err(|e| ConfigError(e.to_string()))?;
         self.resolve_material()?;
         self.heterogeneity
             .validate()
             .map_err(|e| ConfigError(e.to_string()))?;
+        // What generating the masses needs of this lattice, known before any run starts.
+        if let Heterogeneity::Correlated {
+            correlation_length, ..
+        } = self.heterogeneity
+        {
+            sphmc_solver::heterogeneity::correlated::check_field_size(
+                &lattice,
+                self.geometry.dx,
+                correlation_length,
+            )
+            .map_err(|e| ConfigError(e.to_string()))?;
+        }
         let im = &self.impact;
         if !(im.speed.is_finite() && im.speed >= 0.0) {
             return err(format!(
@@ -489,13 +363,7 @@ impl Ensemble {
 
     /// The material for the solver; CSCM's regularisation length defaults to dx.
     pub fn resolve_material(&self) -> Result<MaterialModel, ConfigError> {
-        match &self.material {
-            MaterialInput::Elastic(e) => e.resolve().map(MaterialModel::Elastic),
-            MaterialInput::Cscm(c) => c
-                .resolve(self.geometry.dx)
-                .map(|m| MaterialModel::Cscm(Box::new(m)))
-                .map_err(|e| ConfigError(format!("material.{e}"))),
-        }
+        self.material.resolve(self.geometry.dx)
     }
 
     /// The ensemble as JSON (for table metadata).

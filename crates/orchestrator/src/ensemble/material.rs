@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use sphmc_solver::material::cscm::{Cscm, CscmInput, ParamRow};
 use sphmc_solver::material::{Elastic, Material};
 
-use crate::ensemble::config::{ConfigError, one_line, positive};
+use crate::ensemble::input_error::{ConfigError, one_line, positive};
 
 /// Elastic material (`model = "elastic"`): density and either (bulk, shear) or (young, poisson).
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -64,6 +64,8 @@ impl ElasticInput {
 }
 
 /// The material of a specimen, as the ensemble file gives it.
+// One value per ensemble file: the CSCM input's size is not worth a box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "model", rename_all = "lowercase")]
 pub enum MaterialInput {
@@ -87,7 +89,8 @@ impl MaterialInput {
             None => return Err(ConfigError(format!("material.model: required ({MODELS})"))),
         };
         let value = toml::Value::Table(t);
-        let bad = |e: toml::de::Error| ConfigError(format!("material: {}", one_line(&e.to_string())));
+        let bad =
+            |e: toml::de::Error| ConfigError(format!("material: {}", one_line(&e.to_string())));
         match model.as_str() {
             "elastic" => value.try_into().map(MaterialInput::Elastic).map_err(bad),
             "cscm" => value.try_into().map(MaterialInput::Cscm).map_err(bad),
@@ -207,8 +210,9 @@ impl MaterialModel {
                 el.poisson()
             ),
             MaterialModel::Cscm(c) => {
-                let mut s =
-                    String::from("material          CSCM (LS-DYNA MAT_159), parameters resolved in SI:\n");
+                let mut s = String::from(
+                    "material          CSCM (LS-DYNA MAT_159), parameters resolved in SI:\n",
+                );
                 for r in c.rows() {
                     s.push_str(&format!(
                         "  {:<8} {:>14.6e} {:<8} {}\n",
@@ -235,18 +239,31 @@ mod tests {
             poisson: None,
         };
         let el = MaterialInput::Elastic(el).resolve(0.005).unwrap();
-        let cscm = MaterialInput::Cscm(CscmInput::paper()).resolve(0.0025).unwrap();
+        let cscm = MaterialInput::Cscm(CscmInput::paper())
+            .resolve(0.0025)
+            .unwrap();
         for m in [&el, &cscm] {
             for name in ["density", "k", "g", "young", "poisson"] {
-                assert!(m.parameter(name).is_some_and(f64::is_finite), "{} {name}", m.name());
+                assert!(
+                    m.parameter(name).is_some_and(f64::is_finite),
+                    "{} {name}",
+                    m.name()
+                );
             }
             assert_eq!(m.parameter("density"), Some(2400.0));
-            assert!(m.wave_speed() > 3000.0 && m.wave_speed() < 4000.0, "{}", m.wave_speed());
+            assert!(
+                m.wave_speed() > 3000.0 && m.wave_speed() < 4000.0,
+                "{}",
+                m.wave_speed()
+            );
         }
         // Table 1 of the paper: K = 14.15 GPa for both.
         assert!((el.parameter("k").unwrap() - 14.15e9).abs() < 1.0);
         assert!(cscm.describe().contains("CSCM"));
-        assert!(el.describe().starts_with("material          elastic: rho 2400 kg/m3"));
+        assert!(
+            el.describe()
+                .starts_with("material          elastic: rho 2400 kg/m3")
+        );
     }
 
     /// `apply` hands the concrete type over.
@@ -259,7 +276,9 @@ mod tests {
                 std::any::type_name::<M>()
             }
         }
-        let cscm = MaterialInput::Cscm(CscmInput::paper()).resolve(0.0025).unwrap();
+        let cscm = MaterialInput::Cscm(CscmInput::paper())
+            .resolve(0.0025)
+            .unwrap();
         assert!(cscm.apply(Name).ends_with("Cscm"));
     }
 }

@@ -3,6 +3,8 @@
 
 pub mod config;
 pub mod folder;
+pub mod input_error;
+pub mod material;
 pub mod progress;
 pub mod result;
 pub mod runner;

@@ -193,7 +193,8 @@ impl<'a> Runner<'a> {
                 );
                 let path = self.out.picture_path(id);
                 let drawn = produce_atomically(&path, |tmp| {
-                    crate::pictures::damage::write_damage_picture(
+                    crate::pictures::damage::draw_damage_picture(
+                        &path,
                         tmp,
                         p,
                         self.ens.geometry.dx,

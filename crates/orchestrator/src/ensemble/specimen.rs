@@ -5,7 +5,8 @@
 //! placed on the floor and given the impact velocity, then run to the end time. Nothing here
 //! depends on the thread count or on which other specimens run beside it.
 
-use crate::ensemble::config::{Ensemble, MaterialModel};
+use crate::ensemble::config::Ensemble;
+use crate::ensemble::material::UseMaterial;
 use crate::ensemble::result::SpecimenResult;
 use crate::tables::Variant;
 use sphmc_solver::heterogeneity::{Heterogeneity, mass_digest_hex, particle_masses, specimen_rng};
@@ -127,41 +128,80 @@ fn run_inner(
 ) -> Result<(RunOutcome, Particles, String), String> {
     let (x, m) = lattice_and_masses(ens, id)?;
     let digest = mass_digest_hex(&m);
-    match ens.resolve_material().map_err(|e| e.0)? {
-        MaterialModel::Elastic(mat) => run_material(ens, id, mat, x, m, observe),
-        MaterialModel::Cscm(mat) => run_material(ens, id, *mat, x, m, observe),
-    }
-    .map(|(o, p)| (o, p, digest))
+    let material = ens.resolve_material().map_err(|e| e.0)?;
+    material
+        .apply(RunToEnd {
+            ens,
+            id,
+            x,
+            m,
+            observe,
+        })
+        .map(|(o, p)| (o, p, digest))
 }
 
-fn run_material<M: Material>(
+/// The simulation of a specimen with `material`, set up as the ensemble says: lattice and
+/// masses, floor, gravity, placed on the floor (or at its gap above it) and moving down at
+/// the impact speed.
+pub fn simulation<M: Material>(
     ens: &Ensemble,
-    id: SpecimenId,
     material: M,
     x: Vec<Vec3>,
     m: Vec<f64>,
-    observe: &mut dyn FnMut(&Observation) -> bool,
-) -> Result<(RunOutcome, Particles), String> {
-    let dx = ens.geometry.dx;
+) -> Result<Simulation<M>, String> {
     let floor = Some(ens.floor).filter(|f| f.enabled);
     let gravity = Vec3::new(0.0, 0.0, -ens.impact.gravity);
-    let mut sim = Simulation::new(material, x, m, dx, ens.solver.clone(), floor, gravity)
-        .map_err(|e| e.to_string())?;
+    let mut sim = Simulation::new(
+        material,
+        x,
+        m,
+        ens.geometry.dx,
+        ens.solver.clone(),
+        floor,
+        gravity,
+    )
+    .map_err(|e| e.to_string())?;
     sim.place_on_floor(ens.impact.gap);
     let v = Vec3::new(0.0, 0.0, -ens.impact.speed);
     sim.set_velocity(|_| v);
-    let plan = RunPlan {
-        end_time: ens.run.end_time,
-        output_interval: ens.run.output_interval,
-        thresholds: ens.metrics.clone(),
-    };
-    let outcome = run(&mut sim, &plan, |s, sample| {
-        observe(&Observation {
+    Ok(sim)
+}
+
+/// A specimen run to the end time with its outputs observed.
+struct RunToEnd<'a, 'o> {
+    ens: &'a Ensemble,
+    id: SpecimenId,
+    x: Vec<Vec3>,
+    m: Vec<f64>,
+    observe: &'o mut dyn FnMut(&Observation) -> bool,
+}
+
+impl UseMaterial for RunToEnd<'_, '_> {
+    type Output = Result<(RunOutcome, Particles), String>;
+
+    fn with<M: Material>(self, material: M) -> Self::Output {
+        let RunToEnd {
+            ens,
             id,
-            particles: &s.p,
-            sample,
-            dx,
-        })
-    });
-    Ok((outcome, sim.p))
+            x,
+            m,
+            observe,
+        } = self;
+        let dx = ens.geometry.dx;
+        let mut sim = simulation(ens, material, x, m)?;
+        let plan = RunPlan {
+            end_time: ens.run.end_time,
+            output_interval: ens.run.output_interval,
+            thresholds: ens.metrics.clone(),
+        };
+        let outcome = run(&mut sim, &plan, |s, sample| {
+            observe(&Observation {
+                id,
+                particles: &s.p,
+                sample,
+                dx,
+            })
+        });
+        Ok((outcome, sim.p))
+    }
 }

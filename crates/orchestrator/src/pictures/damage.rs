@@ -16,7 +16,7 @@
 //!
 //! Configuration: the reference one (x0) by default, which is how the paper shows the whole
 //! disc and what the metrics use (cracks are found on the initial neighbourhood): a crack shows
-//! as a line of red squares on the intact lattice, drawn by [`write_face_map`] exactly as the
+//! as a line of red squares on the intact lattice, drawn by [`crate::pictures::face_map::write_face_map`] exactly as the
 //! mass map of Fig. 5. The deformed one (x) when asked: there binning to a fixed dx grid would
 //! turn any smooth strain into false empty columns (a 5 % stretch over 20 columns leaves one
 //! column empty, which reads as a crack), so each particle is drawn as its own square at its
@@ -25,8 +25,9 @@
 //! of a few per cent leave no hairline gaps while an opened crack, a gap of more than a tenth
 //! of dx, shows as white.
 
+use crate::pictures::canvas::{check_parent, draw_err, ensure_font};
 use crate::pictures::face_map::{
-    ColourMap, FaceMapOptions, colour_at, draw_colour_bar, ensure_font, write_face_map,
+    ColourMap, FaceMapOptions, colour_at, draw_colour_bar, draw_face_map,
 };
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -52,10 +53,6 @@ const TITLE_H: u32 = 50;
 const NOTE_H: u32 = 30;
 /// Size of a single-specimen picture (that of [`FaceMapOptions::damage`]).
 const SINGLE: (u32, u32) = (900, 760);
-
-fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> String + '_ {
-    move |e| format!("{}: drawing failed: {e:?}", path.display())
-}
 
 /// d = max(d_brittle, d_ductile), the design's scalar damage (§4); NaN if either is NaN, so
 /// that a broken state is drawn grey rather than as intact.
@@ -140,15 +137,29 @@ pub fn write_damage_picture(
     title: &str,
     deformed: bool,
 ) -> Result<(), String> {
+    crate::pictures::canvas::png(path, |tmp| {
+        draw_damage_picture(path, tmp, particles, dx, title, deformed)
+    })
+}
+
+/// [`write_damage_picture`] drawn into the file `tmp`, errors naming `path`.
+pub(crate) fn draw_damage_picture(
+    path: &Path,
+    tmp: &Path,
+    particles: &Particles,
+    dx: f64,
+    title: &str,
+    deformed: bool,
+) -> Result<(), String> {
     check_dx(path, dx)?;
     let (positions, d) = face_data(path, "the specimen", particles, deformed)?;
     if !deformed {
         let opts = FaceMapOptions::damage(format!("{title} (reference configuration)"));
-        return write_face_map(path, &positions, &d, dx, &opts);
+        return draw_face_map(path, tmp, &positions, &d, dx, &opts);
     }
     let panel = deformed_panel(path, "the specimen", String::new(), &positions, &d, dx)?;
     check_parent(path)?;
-    let root = BitMapBackend::new(path, SINGLE).into_drawing_area();
+    let root = BitMapBackend::new(tmp, SINGLE).into_drawing_area();
     let title = format!("{title} (deformed configuration)");
     let note = "deformed configuration, view from -y; each particle a square, the most damaged \
                 on top";
@@ -188,19 +199,6 @@ fn check_finite(path: &Path, what: &str, positions: &[Vec3]) -> Result<(), Strin
             path.display()
         )),
         None => Ok(()),
-    }
-}
-
-/// The bitmap backend reports a missing directory only as a debug-formatted error when the
-/// picture is saved; say it plainly first.
-fn check_parent(path: &Path) -> Result<(), String> {
-    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        Some(parent) if !parent.is_dir() => Err(format!(
-            "{}: cannot write the picture, directory {} does not exist",
-            path.display(),
-            parent.display()
-        )),
-        _ => Ok(()),
     }
 }
 
@@ -423,12 +421,14 @@ pub fn write_damage_grid(
     dx: f64,
     title: &str,
 ) -> Result<(), String> {
-    let panels = grid_panels(path, panels, dx)?;
-    check_parent(path)?;
-    let root = BitMapBackend::new(path, grid_size(panels.len())).into_drawing_area();
-    let note = "reference configuration, view from -y; each square: maximum damage through the \
-                thickness";
-    draw_figure(root, &panels, dx, title, note, path)
+    crate::pictures::canvas::png(path, |tmp| {
+        let panels = grid_panels(path, panels, dx)?;
+        check_parent(path)?;
+        let root = BitMapBackend::new(tmp, grid_size(panels.len())).into_drawing_area();
+        let note = "reference configuration, view from -y; each square: maximum damage through the \
+                    thickness";
+        draw_figure(root, &panels, dx, title, note, path)
+    })
 }
 
 #[cfg(test)]

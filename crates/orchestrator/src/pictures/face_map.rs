@@ -13,27 +13,11 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+
+use crate::pictures::canvas::{draw_err, ensure_font};
 use sphmc_solver::tensor::Vec3;
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::sync::Once;
-
-/// The font every picture uses (DejaVu Sans, licence in `assets/DejaVuSans-LICENSE.txt`),
-/// embedded so that pictures render the same on hosts without fonts.
-static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-
-/// Registers the embedded DejaVu Sans as plotters' "sans-serif" family, once per process.
-/// plotters' `ab_glyph` backend draws no text until a font is registered.
-pub fn ensure_font() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // The font is a fixed, valid TTF compiled into the binary; a failure here is a
-        // packaging bug, reported once on stderr rather than panicking in a report.
-        if plotters::style::register_font("sans-serif", FontStyle::Normal, DEJAVU_SANS).is_err() {
-            eprintln!("sphmc: could not register the embedded DejaVu Sans font");
-        }
-    });
-}
 
 /// How the colour of a value is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -218,10 +202,6 @@ fn colour_range(range: Option<(f64, f64)>, data: impl Iterator<Item = f64>) -> (
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
 
-fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> String + '_ {
-    move |e| format!("{}: drawing failed: {e:?}", path.display())
-}
-
 /// Draws a vertical colour bar for [lo, hi] in `map` with a labelled axis on its right.
 pub(crate) fn draw_colour_bar(
     area: &Area<'_>,
@@ -276,6 +256,20 @@ pub(crate) fn draw_colour_bar(
 /// that cannot be written. NaN values are drawn light grey.
 pub fn write_face_map(
     path: &Path,
+    positions: &[Vec3],
+    values: &[f64],
+    dx: f64,
+    opts: &FaceMapOptions,
+) -> Result<(), String> {
+    crate::pictures::canvas::png(path, |tmp| {
+        draw_face_map(path, tmp, positions, values, dx, opts)
+    })
+}
+
+/// [`write_face_map`] drawn into the file `tmp`, errors naming `path`.
+pub(crate) fn draw_face_map(
+    path: &Path,
+    tmp: &Path,
     positions: &[Vec3],
     values: &[f64],
     dx: f64,
@@ -342,7 +336,7 @@ pub fn write_face_map(
         (z1 + pad) * mm,
     );
 
-    let root = BitMapBackend::new(path, (opts.width, opts.height)).into_drawing_area();
+    let root = BitMapBackend::new(tmp, (opts.width, opts.height)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err(path))?;
     let root = root
         .titled(&opts.title, ("sans-serif", 24))

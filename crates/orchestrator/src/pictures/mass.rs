@@ -2,7 +2,8 @@
 //! and the mass map on the disc's face (its Fig. 5). Masses are given in kg (SI, as the
 //! solver holds them) and drawn in grams, the paper's unit.
 
-use crate::pictures::face_map::{FaceMapOptions, ensure_font, write_face_map};
+use crate::pictures::canvas::{draw_err, ensure_font};
+use crate::pictures::face_map::{FaceMapOptions, write_face_map};
 use plotters::prelude::*;
 use sphmc_solver::tensor::Vec3;
 use std::path::Path;
@@ -13,10 +14,6 @@ const G_PER_KG: f64 = 1e3;
 /// The number of histogram bins: 40 across the data's range (√10,112 ≈ 100 would be noisy at
 /// one specimen; 40 resolves the shape of any of the laws and matches the look of Fig. 4).
 pub const HISTOGRAM_BINS: usize = 40;
-
-fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> String + '_ {
-    move |e| format!("{}: drawing failed: {e:?}", path.display())
-}
 
 /// Counts of `values` in `bins` equal bins over [lo, hi] (the last bin closed).
 fn histogram_counts(values: &[f64], lo: f64, hi: f64, bins: usize) -> Vec<usize> {
@@ -65,95 +62,97 @@ fn check_masses(path: &Path, masses: &[f64]) -> Result<(), String> {
 /// drawn in g), with the mean mass — which the algorithm keeps equal to the homogeneous
 /// particle mass ρ0·dx³ — marked, and N, mean, sd and coefficient of variation in the legend.
 pub fn write_mass_histogram(path: &Path, masses: &[f64], title: &str) -> Result<(), String> {
-    check_masses(path, masses)?;
-    ensure_font();
-    let grams: Vec<f64> = masses.iter().map(|m| m * G_PER_KG).collect();
-    let (mean, sd) = mean_sd(&grams);
-    let min = grams.iter().copied().fold(f64::INFINITY, f64::min);
-    let max = grams.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    // A homogeneous specimen has one mass: centre its single bar in an odd number of bins.
-    let (lo, hi, bins) = if max > min {
-        (min, max, HISTOGRAM_BINS)
-    } else {
-        let pad = 0.05 * min.abs().max(1e-12);
-        (min - pad, max + pad, HISTOGRAM_BINS + 1)
-    };
-    let counts = histogram_counts(&grams, lo, hi, bins);
-    let width = (hi - lo) / bins as f64;
-    let top = *counts.iter().max().unwrap_or(&1) as f64;
-    let x_pad = 0.03 * (hi - lo);
-    let decimals = (1.0 - (hi - lo).log10().floor()).clamp(0.0, 8.0) as usize;
+    crate::pictures::canvas::png(path, |tmp| {
+        check_masses(path, masses)?;
+        ensure_font();
+        let grams: Vec<f64> = masses.iter().map(|m| m * G_PER_KG).collect();
+        let (mean, sd) = mean_sd(&grams);
+        let min = grams.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = grams.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        // A homogeneous specimen has one mass: centre its single bar in an odd number of bins.
+        let (lo, hi, bins) = if max > min {
+            (min, max, HISTOGRAM_BINS)
+        } else {
+            let pad = 0.05 * min.abs().max(1e-12);
+            (min - pad, max + pad, HISTOGRAM_BINS + 1)
+        };
+        let counts = histogram_counts(&grams, lo, hi, bins);
+        let width = (hi - lo) / bins as f64;
+        let top = *counts.iter().max().unwrap_or(&1) as f64;
+        let x_pad = 0.03 * (hi - lo);
+        let decimals = (1.0 - (hi - lo).log10().floor()).clamp(0.0, 8.0) as usize;
 
-    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
-    root.fill(&WHITE).map_err(draw_err(path))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 24))
-        .margin(20)
-        .x_label_area_size(60)
-        .y_label_area_size(80)
-        .build_cartesian_2d((lo - x_pad)..(hi + x_pad), 0.0..(1.25 * top))
-        .map_err(draw_err(path))?;
-    let x_fmt = move |v: &f64| format!("{v:.decimals$}");
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(BLACK.mix(0.08))
-        .x_desc("particle mass [g]")
-        .y_desc("number of particles")
-        .x_label_formatter(&x_fmt)
-        .y_label_formatter(&|v| format!("{v:.0}"))
-        .label_style(("sans-serif", 17))
-        .axis_desc_style(("sans-serif", 19))
-        .draw()
-        .map_err(draw_err(path))?;
-    let fill = RGBColor(70, 110, 170);
-    chart
-        .draw_series(counts.iter().enumerate().map(|(i, &c)| {
-            let a = lo + i as f64 * width;
-            Rectangle::new([(a, 0.0), (a + width, c as f64)], fill.mix(0.85).filled())
-        }))
-        .map_err(draw_err(path))?
-        .label(format!(
-            "N = {} particles, sd = {} g (CV {:.1} %)",
-            grams.len(),
-            significant(sd, 3),
-            100.0 * sd / mean
-        ))
-        .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], fill.filled()));
-    chart
-        .draw_series(counts.iter().enumerate().map(|(i, &c)| {
-            let a = lo + i as f64 * width;
-            Rectangle::new(
-                [(a, 0.0), (a + width, c as f64)],
-                BLACK.mix(0.6).stroke_width(1),
-            )
-        }))
-        .map_err(draw_err(path))?;
-    let red = RGBColor(200, 30, 30);
-    chart
-        .draw_series(DashedLineSeries::new(
-            [(mean, 0.0), (mean, 1.25 * top)],
-            10,
-            6,
-            red.stroke_width(2),
-        ))
-        .map_err(draw_err(path))?
-        .label(format!(
-            "mean = homogeneous mass {} g",
-            significant(mean, 4)
-        ))
-        .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], red.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK.mix(0.4))
-        .label_font(("sans-serif", 16))
-        .draw()
-        .map_err(draw_err(path))?;
-    root.present().map_err(draw_err(path))?;
-    Ok(())
+        let root = BitMapBackend::new(tmp, (900, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(path))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 24))
+            .margin(20)
+            .x_label_area_size(60)
+            .y_label_area_size(80)
+            .build_cartesian_2d((lo - x_pad)..(hi + x_pad), 0.0..(1.25 * top))
+            .map_err(draw_err(path))?;
+        let x_fmt = move |v: &f64| format!("{v:.decimals$}");
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .light_line_style(WHITE.mix(0.0))
+            .bold_line_style(BLACK.mix(0.08))
+            .x_desc("particle mass [g]")
+            .y_desc("number of particles")
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .label_style(("sans-serif", 17))
+            .axis_desc_style(("sans-serif", 19))
+            .draw()
+            .map_err(draw_err(path))?;
+        let fill = RGBColor(70, 110, 170);
+        chart
+            .draw_series(counts.iter().enumerate().map(|(i, &c)| {
+                let a = lo + i as f64 * width;
+                Rectangle::new([(a, 0.0), (a + width, c as f64)], fill.mix(0.85).filled())
+            }))
+            .map_err(draw_err(path))?
+            .label(format!(
+                "N = {} particles, sd = {} g (CV {:.1} %)",
+                grams.len(),
+                significant(sd, 3),
+                100.0 * sd / mean
+            ))
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], fill.filled()));
+        chart
+            .draw_series(counts.iter().enumerate().map(|(i, &c)| {
+                let a = lo + i as f64 * width;
+                Rectangle::new(
+                    [(a, 0.0), (a + width, c as f64)],
+                    BLACK.mix(0.6).stroke_width(1),
+                )
+            }))
+            .map_err(draw_err(path))?;
+        let red = RGBColor(200, 30, 30);
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(mean, 0.0), (mean, 1.25 * top)],
+                10,
+                6,
+                red.stroke_width(2),
+            ))
+            .map_err(draw_err(path))?
+            .label(format!(
+                "mean = homogeneous mass {} g",
+                significant(mean, 4)
+            ))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], red.stroke_width(2)));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK.mix(0.4))
+            .label_font(("sans-serif", 16))
+            .draw()
+            .map_err(draw_err(path))?;
+        root.present().map_err(draw_err(path))?;
+        Ok(())
+    })
 }
 
 /// The paper's Fig. 5: the specimen's masses on the disc's face, in g (front layer,

@@ -1,6 +1,7 @@
 //! Everything drawn or written for people and viewers: face maps (the plotting base and its
 //! font), damage and mass pictures, statistical plots, the Markdown report, VTK snapshots.
 
+pub mod canvas;
 pub mod damage;
 pub mod face_map;
 pub mod mass;

@@ -66,7 +66,14 @@ pub const MAX_NOISE_NODES: usize = 1 << 25;
 
 /// The kernel half-width in nodes, R = ⌈3ℓ/dx⌉ (at least 1).
 pub fn kernel_radius(correlation_length: f64, dx: f64) -> usize {
-    (libm::ceil(3.0 * correlation_length / dx) as usize).max(1)
+    // In f64 and capped: a radius beyond the node budget is refused by `noise_dims` anyway,
+    // and the cap keeps `extent + 2 r` from wrapping.
+    let r = libm::ceil(3.0 * correlation_length / dx);
+    if r.is_finite() {
+        (r.min(MAX_NOISE_NODES as f64) as usize).max(1)
+    } else {
+        MAX_NOISE_NODES
+    }
 }
 
 /// The kernel taps k(t) = exp(−2 (t·dx)²/ℓ²), t = −R..=R.
@@ -182,6 +189,52 @@ fn convolve_axis(
     (out, out_dims)
 }
 
+/// The noise box of a field over a lattice of `extent` nodes: its dimensions and node count,
+/// or the error a too-large correlation length gets (checked before anything is allocated).
+fn noise_dims(
+    extent: [usize; 3],
+    dx: f64,
+    correlation_length: f64,
+) -> Result<([usize; 3], usize), HeterogeneityError> {
+    let r = kernel_radius(correlation_length, dx);
+    let dims = extent.map(|e| r.checked_mul(2).and_then(|w| e.checked_add(w)));
+    let nodes = dims
+        .iter()
+        .try_fold(1usize, |acc, d| d.and_then(|d| acc.checked_mul(d)))
+        .filter(|&n| n <= MAX_NOISE_NODES);
+    match (dims, nodes) {
+        ([Some(a), Some(b), Some(c)], Some(n)) => Ok(([a, b, c], n)),
+        _ => {
+            let side = |e: usize| crate::guard::short(e as f64 + 2.0 * r as f64);
+            Err(HeterogeneityError::Parameter {
+                field: "heterogeneity.correlation_length".into(),
+                message: format!(
+                    "too large for this specimen: its noise box of {}x{}x{} nodes exceeds {} \
+                     (correlation_length = {} m, dx = {} m); use a correlation length of at \
+                     most a few times the specimen's size",
+                    side(extent[0]),
+                    side(extent[1]),
+                    side(extent[2]),
+                    MAX_NOISE_NODES,
+                    crate::guard::short(correlation_length),
+                    crate::guard::short(dx)
+                ),
+            })
+        }
+    }
+}
+
+/// Check, without drawing anything, that a correlated field over `positions` can be made
+/// (what `sphmc check` must know before a run starts).
+pub fn check_field_size(
+    positions: &[Vec3],
+    dx: f64,
+    correlation_length: f64,
+) -> Result<(), HeterogeneityError> {
+    let (_, extent) = lattice_indices(positions, dx)?;
+    noise_dims(extent, dx, correlation_length).map(|_| ())
+}
+
 /// The standard Gaussian field Z (mean 0, variance 1, correlation [`lattice_correlation`])
 /// at each particle, in particle order.
 pub fn standard_field(
@@ -191,22 +244,7 @@ pub fn standard_field(
     rng: &mut SpecimenRng,
 ) -> Result<Vec<f64>, HeterogeneityError> {
     let (indices, extent) = lattice_indices(positions, dx)?;
-    let r = kernel_radius(correlation_length, dx);
-    let dims = extent.map(|e| e + 2 * r);
-    let nodes = dims
-        .iter()
-        .try_fold(1usize, |acc, &d| acc.checked_mul(d))
-        .filter(|&n| n <= MAX_NOISE_NODES);
-    let Some(nodes) = nodes else {
-        return Err(HeterogeneityError::Parameter {
-            field: "heterogeneity.correlation_length".into(),
-            message: format!(
-                "too large for this lattice: the noise box of {}x{}x{} nodes exceeds {} \
-                 (correlation_length = {correlation_length} m, dx = {dx} m)",
-                dims[0], dims[1], dims[2], MAX_NOISE_NODES
-            ),
-        });
-    };
+    let (dims, nodes) = noise_dims(extent, dx, correlation_length)?;
     let noise: Vec<f64> = (0..nodes)
         .map(|_| std_normal_quantile(unit_open(rng.next_u64())))
         .collect();

@@ -7,14 +7,11 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{
-    BASELINE, CAPTION_FONT, DESC_FONT, ENSEMBLE, LABEL_FONT, SIZE, check_parent, draw_err, padded,
-    tick_decimals,
-};
+use super::{BASELINE, CAPTION_FONT, DESC_FONT, ENSEMBLE, LABEL_FONT, SIZE, padded, tick_decimals};
 use crate::analysis::numbers::sig;
 use crate::analysis::summary::ProportionPoint;
 use crate::analysis::table::{display_exponent, scaled_unit, unit_suffix};
-use crate::pictures::face_map::ensure_font;
+use crate::pictures::canvas::{check_parent, draw_err, ensure_font};
 use crate::stats::convergence::ConvergencePoint;
 
 /// One curve with its band: (n, estimate, low, high), low/high `None` where undefined.
@@ -33,122 +30,125 @@ struct Series<'a> {
 }
 
 fn draw(path: &Path, s: Series<'_>) -> Result<(), String> {
-    if s.points.is_empty() {
-        return Err(format!("{}: no points to draw", path.display()));
-    }
-    check_parent(path)?;
-    ensure_font();
-    let n_max = s.points.last().map_or(1.0, |p| p.0);
-    // The range: every estimate, the bands from n = 3 on (the n = 2 band, with one degree of
-    // freedom, is usually far wider than the rest and is clipped), and the baseline.
-    let band_from = if s.points.len() >= 3 { 3.0 } else { 0.0 };
-    let (y0, y1) = s.y_range.unwrap_or_else(|| {
-        let all = s
+    crate::pictures::canvas::png(path, |tmp| {
+        if s.points.is_empty() {
+            return Err(format!("{}: no points to draw", path.display()));
+        }
+        check_parent(path)?;
+        ensure_font();
+        let n_max = s.points.last().map_or(1.0, |p| p.0);
+        // The range: every estimate, the bands from n = 3 on (the n = 2 band, with one degree of
+        // freedom, is usually far wider than the rest and is clipped), and the baseline.
+        let band_from = if s.points.len() >= 3 { 3.0 } else { 0.0 };
+        let (y0, y1) = s.y_range.unwrap_or_else(|| {
+            let all = s
+                .points
+                .iter()
+                .flat_map(|p| {
+                    let band = p.0 >= band_from;
+                    [Some(p.1), p.2.filter(|_| band), p.3.filter(|_| band)]
+                })
+                .flatten()
+                .chain(s.baseline.as_ref().map(|b| b.0));
+            let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+            let (lo, hi) = padded(lo, hi, 0.08);
+            (lo, hi + 0.25 * (hi - lo)) // room for the legend
+        });
+        let root = BitMapBackend::new(tmp, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(path))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(&s.title, ("sans-serif", CAPTION_FONT))
+            .margin(20)
+            .x_label_area_size(55)
+            .y_label_area_size(80)
+            .build_cartesian_2d(0.5..(n_max + 0.5), y0..y1)
+            .map_err(draw_err(path))?;
+        let decimals = tick_decimals(y1 - y0);
+        let label_max = s.label_max.unwrap_or(f64::INFINITY);
+        let y_fmt = move |v: &f64| {
+            if *v > label_max + 1e-9 {
+                String::new()
+            } else {
+                format!("{v:.decimals$}")
+            }
+        };
+        chart
+            .configure_mesh()
+            .light_line_style(WHITE.mix(0.0))
+            .bold_line_style(BLACK.mix(0.08))
+            .x_desc("specimens n (in seed order)")
+            .y_desc(&s.y_desc)
+            .x_label_formatter(&|v| {
+                if v.fract() == 0.0 {
+                    format!("{v:.0}")
+                } else {
+                    String::new()
+                }
+            })
+            .y_label_formatter(&y_fmt)
+            .label_style(("sans-serif", LABEL_FONT))
+            .axis_desc_style(("sans-serif", DESC_FONT))
+            .draw()
+            .map_err(draw_err(path))?;
+        // The band as one polygon through the upper ends and back along the lower ends.
+        let defined: Vec<(f64, f64, f64)> = s
             .points
             .iter()
-            .flat_map(|p| {
-                let band = p.0 >= band_from;
-                [Some(p.1), p.2.filter(|_| band), p.3.filter(|_| band)]
-            })
-            .flatten()
-            .chain(s.baseline.as_ref().map(|b| b.0));
-        let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-        let (lo, hi) = padded(lo, hi, 0.08);
-        (lo, hi + 0.25 * (hi - lo)) // room for the legend
-    });
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(draw_err(path))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&s.title, ("sans-serif", CAPTION_FONT))
-        .margin(20)
-        .x_label_area_size(55)
-        .y_label_area_size(80)
-        .build_cartesian_2d(0.5..(n_max + 0.5), y0..y1)
-        .map_err(draw_err(path))?;
-    let decimals = tick_decimals(y1 - y0);
-    let label_max = s.label_max.unwrap_or(f64::INFINITY);
-    let y_fmt = move |v: &f64| {
-        if *v > label_max + 1e-9 {
-            String::new()
-        } else {
-            format!("{v:.decimals$}")
+            .filter_map(|p| Some((p.0, p.2?, p.3?)))
+            .collect();
+        if !defined.is_empty() {
+            let mut poly: Vec<(f64, f64)> =
+                defined.iter().map(|p| (p.0, p.2.clamp(y0, y1))).collect();
+            poly.extend(defined.iter().rev().map(|p| (p.0, p.1.clamp(y0, y1))));
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    poly,
+                    ENSEMBLE.mix(0.2).filled(),
+                )))
+                .map_err(draw_err(path))?
+                .label(s.band_label)
+                .legend(|(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 16, y + 6)], ENSEMBLE.mix(0.25).filled())
+                });
         }
-    };
-    chart
-        .configure_mesh()
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(BLACK.mix(0.08))
-        .x_desc("specimens n (in seed order)")
-        .y_desc(&s.y_desc)
-        .x_label_formatter(&|v| {
-            if v.fract() == 0.0 {
-                format!("{v:.0}")
-            } else {
-                String::new()
-            }
-        })
-        .y_label_formatter(&y_fmt)
-        .label_style(("sans-serif", LABEL_FONT))
-        .axis_desc_style(("sans-serif", DESC_FONT))
-        .draw()
-        .map_err(draw_err(path))?;
-    // The band as one polygon through the upper ends and back along the lower ends.
-    let defined: Vec<(f64, f64, f64)> = s
-        .points
-        .iter()
-        .filter_map(|p| Some((p.0, p.2?, p.3?)))
-        .collect();
-    if !defined.is_empty() {
-        let mut poly: Vec<(f64, f64)> = defined.iter().map(|p| (p.0, p.2.clamp(y0, y1))).collect();
-        poly.extend(defined.iter().rev().map(|p| (p.0, p.1.clamp(y0, y1))));
         chart
-            .draw_series(std::iter::once(Polygon::new(
-                poly,
-                ENSEMBLE.mix(0.2).filled(),
-            )))
-            .map_err(draw_err(path))?
-            .label(s.band_label)
-            .legend(|(x, y)| {
-                Rectangle::new([(x, y - 6), (x + 16, y + 6)], ENSEMBLE.mix(0.25).filled())
-            });
-    }
-    chart
-        .draw_series(LineSeries::new(
-            s.points.iter().map(|p| (p.0, p.1)),
-            ENSEMBLE.stroke_width(2),
-        ))
-        .map_err(draw_err(path))?
-        .label(s.estimate_label)
-        .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], ENSEMBLE.stroke_width(2)));
-    chart
-        .draw_series(
-            s.points
-                .iter()
-                .map(|p| Circle::new((p.0, p.1), 3, ENSEMBLE.filled())),
-        )
-        .map_err(draw_err(path))?;
-    chart
-        .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
-        .map_err(draw_err(path))?
-        .label(s.final_label)
-        .legend(|(x, y)| Circle::new((x + 8, y), 3, ENSEMBLE.filled()));
-    if let Some((b, label)) = s.baseline {
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(0.5, b), (n_max + 0.5, b)],
-                10,
-                6,
-                BASELINE.stroke_width(2),
+            .draw_series(LineSeries::new(
+                s.points.iter().map(|p| (p.0, p.1)),
+                ENSEMBLE.stroke_width(2),
             ))
             .map_err(draw_err(path))?
-            .label(label)
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BASELINE.stroke_width(2)));
-    }
-    super::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, path)?;
-    root.present().map_err(draw_err(path))?;
-    Ok(())
+            .label(s.estimate_label)
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], ENSEMBLE.stroke_width(2)));
+        chart
+            .draw_series(
+                s.points
+                    .iter()
+                    .map(|p| Circle::new((p.0, p.1), 3, ENSEMBLE.filled())),
+            )
+            .map_err(draw_err(path))?;
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+            .map_err(draw_err(path))?
+            .label(s.final_label)
+            .legend(|(x, y)| Circle::new((x + 8, y), 3, ENSEMBLE.filled()));
+        if let Some((b, label)) = s.baseline {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(0.5, b), (n_max + 0.5, b)],
+                    10,
+                    6,
+                    BASELINE.stroke_width(2),
+                ))
+                .map_err(draw_err(path))?
+                .label(label)
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BASELINE.stroke_width(2)));
+        }
+        super::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, path)?;
+        root.present().map_err(draw_err(path))?;
+        Ok(())
+    })
 }
 
 /// The running mean of one metric (`label`, SI `unit`) after 1..n specimens, with its 95 %

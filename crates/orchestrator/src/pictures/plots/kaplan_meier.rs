@@ -7,11 +7,9 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{
-    BASELINE, CAPTION_FONT, DESC_FONT, ENSEMBLE, LABEL_FONT, SIZE, check_parent, draw_err,
-};
+use super::{BASELINE, CAPTION_FONT, DESC_FONT, ENSEMBLE, LABEL_FONT, SIZE};
 use crate::analysis::numbers::ms;
-use crate::pictures::face_map::ensure_font;
+use crate::pictures::canvas::{check_parent, draw_err, ensure_font};
 use crate::stats::survival::KaplanMeier;
 
 /// Milliseconds per second: times are drawn in ms.
@@ -81,112 +79,116 @@ pub fn write_kaplan_meier(
     median_s: Option<f64>,
     baseline: Option<BaselineOutcome>,
 ) -> Result<(), String> {
-    if km.time.is_empty() {
-        return Err(format!(
-            "{}: the Kaplan-Meier curve is empty",
-            path.display()
-        ));
-    }
-    check_parent(path)?;
-    ensure_font();
-    let last = km.time.last().copied().unwrap_or(0.0);
-    let t_end = end_time_s.unwrap_or(last).max(last);
-    let x1 = 1.04 * t_end * MS;
-    let n = km.at_risk.first().copied().unwrap_or(0);
-    let failures: usize = km.events.iter().sum();
+    crate::pictures::canvas::png(path, |tmp| {
+        if km.time.is_empty() {
+            return Err(format!(
+                "{}: the Kaplan-Meier curve is empty",
+                path.display()
+            ));
+        }
+        check_parent(path)?;
+        ensure_font();
+        let last = km.time.last().copied().unwrap_or(0.0);
+        let t_end = end_time_s.unwrap_or(last).max(last);
+        let x1 = 1.04 * t_end * MS;
+        let n = km.at_risk.first().copied().unwrap_or(0);
+        let failures: usize = km.events.iter().sum();
 
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(draw_err(path))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("Time to a through crack: Kaplan-Meier estimate ({failures} of {n} failed)"),
-            ("sans-serif", CAPTION_FONT),
-        )
-        .margin(20)
-        .x_label_area_size(55)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..x1, 0.0..1.08)
-        .map_err(draw_err(path))?;
-    chart
-        .configure_mesh()
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(BLACK.mix(0.08))
-        .x_desc("time t [ms]")
-        .y_desc("P(no through crack by t)")
-        .x_label_formatter(&|v| format!("{v:.2}"))
-        .y_label_formatter(&|v| format!("{v:.1}"))
-        .label_style(("sans-serif", LABEL_FONT))
-        .axis_desc_style(("sans-serif", DESC_FONT))
-        .draw()
-        .map_err(draw_err(path))?;
-    let band = band(km, t_end);
-    chart
-        .draw_series(band_polygons(&band).into_iter().map(|poly| {
-            let pts: Vec<(f64, f64)> = poly.into_iter().map(|(t, s)| (t * MS, s)).collect();
-            Polygon::new(pts, ENSEMBLE.mix(0.18).filled())
-        }))
-        .map_err(draw_err(path))?
-        .label("pointwise 95 % interval (Greenwood, log scale)")
-        .legend(|(x, y)| {
-            Rectangle::new([(x, y - 6), (x + 16, y + 6)], ENSEMBLE.mix(0.25).filled())
-        });
-    let curve: Vec<(f64, f64)> = steps(km, t_end)
-        .into_iter()
-        .map(|(t, s)| (t * MS, s))
-        .collect();
-    chart
-        .draw_series(LineSeries::new(curve, ENSEMBLE.stroke_width(3)))
-        .map_err(draw_err(path))?
-        .label(format!("heterogeneous specimens, n = {n}"))
-        .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], ENSEMBLE.stroke_width(3)));
-    let censored: Vec<(f64, f64)> = (0..km.time.len())
-        .filter(|&i| km.censored[i] > 0)
-        .map(|i| (km.time[i] * MS, km.survival[i]))
-        .collect();
-    if !censored.is_empty() {
-        let total: usize = km.censored.iter().sum();
-        chart
-            .draw_series(
-                censored
-                    .iter()
-                    .map(|&p| Cross::new(p, 7, BLACK.stroke_width(2))),
+        let root = BitMapBackend::new(tmp, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(path))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "Time to a through crack: Kaplan-Meier estimate ({failures} of {n} failed)"
+                ),
+                ("sans-serif", CAPTION_FONT),
             )
-            .map_err(draw_err(path))?
-            .label(format!("censored: no through crack by the end ({total})"))
-            .legend(|(x, y)| Cross::new((x + 8, y), 6, BLACK.stroke_width(2)));
-    }
-    if let Some(m) = median_s {
+            .margin(20)
+            .x_label_area_size(55)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..x1, 0.0..1.08)
+            .map_err(draw_err(path))?;
         chart
-            .draw_series(DashedLineSeries::new(
-                [(0.0, 0.5), (m * MS, 0.5), (m * MS, 0.0)],
-                6,
-                5,
-                BLACK.mix(0.6).stroke_width(1),
-            ))
-            .map_err(draw_err(path))?
-            .label(format!("median failure time {}", ms(m)))
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.mix(0.6)));
-    }
-    if let Some(b) = baseline {
-        let (pts, text) = match (b.failed, b.failure_time_s) {
-            (true, Some(t)) => (
-                vec![(0.0, 1.0), (t * MS, 1.0), (t * MS, 0.0), (x1, 0.0)],
-                format!("homogeneous specimen: fails at {}", ms(t)),
-            ),
-            _ => (
-                vec![(0.0, 1.0), (x1, 1.0)],
-                format!("homogeneous specimen: no through crack by {}", ms(t_end)),
-            ),
-        };
+            .configure_mesh()
+            .light_line_style(WHITE.mix(0.0))
+            .bold_line_style(BLACK.mix(0.08))
+            .x_desc("time t [ms]")
+            .y_desc("P(no through crack by t)")
+            .x_label_formatter(&|v| format!("{v:.2}"))
+            .y_label_formatter(&|v| format!("{v:.1}"))
+            .label_style(("sans-serif", LABEL_FONT))
+            .axis_desc_style(("sans-serif", DESC_FONT))
+            .draw()
+            .map_err(draw_err(path))?;
+        let band = band(km, t_end);
         chart
-            .draw_series(DashedLineSeries::new(pts, 10, 6, BASELINE.stroke_width(2)))
+            .draw_series(band_polygons(&band).into_iter().map(|poly| {
+                let pts: Vec<(f64, f64)> = poly.into_iter().map(|(t, s)| (t * MS, s)).collect();
+                Polygon::new(pts, ENSEMBLE.mix(0.18).filled())
+            }))
             .map_err(draw_err(path))?
-            .label(text)
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BASELINE.stroke_width(2)));
-    }
-    super::draw_legend(&mut chart, SeriesLabelPosition::LowerLeft, path)?;
-    root.present().map_err(draw_err(path))?;
-    Ok(())
+            .label("pointwise 95 % interval (Greenwood, log scale)")
+            .legend(|(x, y)| {
+                Rectangle::new([(x, y - 6), (x + 16, y + 6)], ENSEMBLE.mix(0.25).filled())
+            });
+        let curve: Vec<(f64, f64)> = steps(km, t_end)
+            .into_iter()
+            .map(|(t, s)| (t * MS, s))
+            .collect();
+        chart
+            .draw_series(LineSeries::new(curve, ENSEMBLE.stroke_width(3)))
+            .map_err(draw_err(path))?
+            .label(format!("heterogeneous specimens, n = {n}"))
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], ENSEMBLE.stroke_width(3)));
+        let censored: Vec<(f64, f64)> = (0..km.time.len())
+            .filter(|&i| km.censored[i] > 0)
+            .map(|i| (km.time[i] * MS, km.survival[i]))
+            .collect();
+        if !censored.is_empty() {
+            let total: usize = km.censored.iter().sum();
+            chart
+                .draw_series(
+                    censored
+                        .iter()
+                        .map(|&p| Cross::new(p, 7, BLACK.stroke_width(2))),
+                )
+                .map_err(draw_err(path))?
+                .label(format!("censored: no through crack by the end ({total})"))
+                .legend(|(x, y)| Cross::new((x + 8, y), 6, BLACK.stroke_width(2)));
+        }
+        if let Some(m) = median_s {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(0.0, 0.5), (m * MS, 0.5), (m * MS, 0.0)],
+                    6,
+                    5,
+                    BLACK.mix(0.6).stroke_width(1),
+                ))
+                .map_err(draw_err(path))?
+                .label(format!("median failure time {}", ms(m)))
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.mix(0.6)));
+        }
+        if let Some(b) = baseline {
+            let (pts, text) = match (b.failed, b.failure_time_s) {
+                (true, Some(t)) => (
+                    vec![(0.0, 1.0), (t * MS, 1.0), (t * MS, 0.0), (x1, 0.0)],
+                    format!("homogeneous specimen: fails at {}", ms(t)),
+                ),
+                _ => (
+                    vec![(0.0, 1.0), (x1, 1.0)],
+                    format!("homogeneous specimen: no through crack by {}", ms(t_end)),
+                ),
+            };
+            chart
+                .draw_series(DashedLineSeries::new(pts, 10, 6, BASELINE.stroke_width(2)))
+                .map_err(draw_err(path))?
+                .label(text)
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BASELINE.stroke_width(2)));
+        }
+        super::draw_legend(&mut chart, SeriesLabelPosition::LowerLeft, path)?;
+        root.present().map_err(draw_err(path))?;
+        Ok(())
+    })
 }
 
 #[cfg(test)]

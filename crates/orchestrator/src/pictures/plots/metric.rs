@@ -9,13 +9,10 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{
-    BASELINE, CAPTION_FONT, DESC_FONT, ENSEMBLE, LABEL_FONT, SIZE, check_parent, draw_err, padded,
-    tick_decimals,
-};
+use super::{BASELINE, CAPTION_FONT, DESC_FONT, ENSEMBLE, LABEL_FONT, SIZE, padded, tick_decimals};
 use crate::analysis::numbers::{digits_apart, sig};
 use crate::analysis::table::{display_exponent, scaled_unit, unit_suffix};
-use crate::pictures::face_map::ensure_font;
+use crate::pictures::canvas::{check_parent, draw_err, ensure_font};
 use crate::stats::MetricSummary;
 
 /// Most bins of a histogram of a continuous metric.
@@ -82,192 +79,197 @@ pub fn write_metric_plot(
     values: &[f64],
     summary: &MetricSummary,
 ) -> Result<(), String> {
-    if values.is_empty() {
-        return Err(format!("{}: no values of {label} to draw", path.display()));
-    }
-    check_parent(path)?;
-    ensure_font();
-    let m = summary;
-    let everything: Vec<f64> = values
-        .iter()
-        .copied()
-        .chain(
-            [
-                m.baseline,
-                m.ci95_low,
-                m.ci95_high,
-                m.bootstrap_ci95_low,
-                m.bootstrap_ci95_high,
-            ]
-            .into_iter()
-            .flatten(),
-        )
-        .filter(|v| v.is_finite())
-        .collect();
-    let max_abs = everything.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    let k = display_exponent(unit, integer, max_abs);
-    let scale = 10f64.powi(-k);
-    let unit_shown = scaled_unit(unit, k);
-    let us = unit_suffix(&unit_shown);
-    let sc = |v: f64| v * scale;
-    let shown: Vec<f64> = values.iter().map(|&v| sc(v)).collect();
-    let lo = everything.iter().copied().fold(f64::INFINITY, f64::min) * scale;
-    let hi = everything.iter().copied().fold(f64::NEG_INFINITY, f64::max) * scale;
-    let (x0, x1) = if integer {
-        (lo - 0.7, hi + 0.7)
-    } else {
-        padded(lo, hi, 0.06)
-    };
-    let data_lo = shown.iter().copied().fold(f64::INFINITY, f64::min);
-    let data_hi = shown.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let bars: Vec<(f64, f64, usize)> = bars(&shown, integer, data_lo, data_hi, (x1 - x0) / 25.0)
-        .into_iter()
-        .filter(|b| b.2 > 0)
-        .collect();
-    // Enough digits that the ends of each interval, and the mean and the baseline, print
-    // apart.
-    let digits = [
-        m.ci95_low.zip(m.ci95_high),
-        m.bootstrap_ci95_low.zip(m.bootstrap_ci95_high),
-        m.mean.zip(m.baseline),
-    ]
-    .into_iter()
-    .flatten()
-    .map(|(l, h)| digits_apart(sc(l), sc(h)))
-    .max()
-    .unwrap_or(3);
-    let num = |v: f64| sig(sc(v), digits);
-    let top = bars.iter().map(|b| b.2).max().unwrap_or(1).max(1) as f64;
-
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(draw_err(path))?;
-    let title = capitalised(label);
-    let root = root
-        .margin(8, 0, 0, 0)
-        .titled(&title, ("sans-serif", CAPTION_FONT))
-        .map_err(draw_err(path))?;
-    let (upper, lower) = root.split_vertically(150);
-    let decimals = tick_decimals(x1 - x0);
-    let x_fmt = move |v: &f64| {
-        if !integer {
-            format!("{v:.decimals$}")
-        } else if v.fract() == 0.0 {
-            format!("{v:.0}")
-        } else {
-            String::new()
+    crate::pictures::canvas::png(path, |tmp| {
+        if values.is_empty() {
+            return Err(format!("{}: no values of {label} to draw", path.display()));
         }
-    };
-    let x_labels = if integer {
-        ((x1 - x0).ceil() as usize + 1).clamp(3, 12)
-    } else {
-        10
-    };
-
-    draw_strip(&upper, path, (x0, x1), &shown, m, scale)?;
-
-    let mut chart = ChartBuilder::on(&lower)
-        .margin_left(20)
-        .margin_right(30)
-        .margin_bottom(10)
-        .x_label_area_size(55)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, 0.0..(1.7 * top))
-        .map_err(draw_err(path))?;
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(BLACK.mix(0.08))
-        .x_labels(x_labels)
-        .x_desc(if us.is_empty() {
-            label.to_string()
+        check_parent(path)?;
+        ensure_font();
+        let m = summary;
+        let everything: Vec<f64> = values
+            .iter()
+            .copied()
+            .chain(
+                [
+                    m.baseline,
+                    m.ci95_low,
+                    m.ci95_high,
+                    m.bootstrap_ci95_low,
+                    m.bootstrap_ci95_high,
+                ]
+                .into_iter()
+                .flatten(),
+            )
+            .filter(|v| v.is_finite())
+            .collect();
+        let max_abs = everything.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let k = display_exponent(unit, integer, max_abs);
+        let scale = 10f64.powi(-k);
+        let unit_shown = scaled_unit(unit, k);
+        let us = unit_suffix(&unit_shown);
+        let sc = |v: f64| v * scale;
+        let shown: Vec<f64> = values.iter().map(|&v| sc(v)).collect();
+        let lo = everything.iter().copied().fold(f64::INFINITY, f64::min) * scale;
+        let hi = everything.iter().copied().fold(f64::NEG_INFINITY, f64::max) * scale;
+        let (x0, x1) = if integer {
+            (lo - 0.7, hi + 0.7)
         } else {
-            format!("{label} [{unit_shown}]")
-        })
-        .y_desc("specimens")
-        .x_label_formatter(&x_fmt)
-        .y_label_formatter(&|v| {
-            if v.fract() == 0.0 {
+            padded(lo, hi, 0.06)
+        };
+        let data_lo = shown.iter().copied().fold(f64::INFINITY, f64::min);
+        let data_hi = shown.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let bars: Vec<(f64, f64, usize)> =
+            bars(&shown, integer, data_lo, data_hi, (x1 - x0) / 25.0)
+                .into_iter()
+                .filter(|b| b.2 > 0)
+                .collect();
+        // Enough digits that the ends of each interval, and the mean and the baseline, print
+        // apart.
+        let digits = [
+            m.ci95_low.zip(m.ci95_high),
+            m.bootstrap_ci95_low.zip(m.bootstrap_ci95_high),
+            m.mean.zip(m.baseline),
+        ]
+        .into_iter()
+        .flatten()
+        .map(|(l, h)| digits_apart(sc(l), sc(h)))
+        .max()
+        .unwrap_or(3);
+        let num = |v: f64| sig(sc(v), digits);
+        let top = bars.iter().map(|b| b.2).max().unwrap_or(1).max(1) as f64;
+
+        let root = BitMapBackend::new(tmp, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(path))?;
+        let title = capitalised(label);
+        let root = root
+            .margin(8, 0, 0, 0)
+            .titled(&title, ("sans-serif", CAPTION_FONT))
+            .map_err(draw_err(path))?;
+        let (upper, lower) = root.split_vertically(150);
+        let decimals = tick_decimals(x1 - x0);
+        let x_fmt = move |v: &f64| {
+            if !integer {
+                format!("{v:.decimals$}")
+            } else if v.fract() == 0.0 {
                 format!("{v:.0}")
             } else {
                 String::new()
             }
-        })
-        .label_style(("sans-serif", LABEL_FONT))
-        .axis_desc_style(("sans-serif", DESC_FONT))
-        .draw()
-        .map_err(draw_err(path))?;
-    chart
-        .draw_series(bars.iter().map(|&(a, b, c)| {
-            Rectangle::new([(a, 0.0), (b, c as f64)], ENSEMBLE.mix(0.85).filled())
-        }))
-        .map_err(draw_err(path))?
-        .label(format!("heterogeneous specimens, n = {}", values.len()))
-        .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], ENSEMBLE.filled()));
-    chart
-        .draw_series(bars.iter().map(|&(a, b, c)| {
-            Rectangle::new([(a, 0.0), (b, c as f64)], BLACK.mix(0.6).stroke_width(1))
-        }))
-        .map_err(draw_err(path))?;
-    if let (Some(mean), Some(lo), Some(hi)) = (m.mean, m.ci95_low, m.ci95_high) {
+        };
+        let x_labels = if integer {
+            ((x1 - x0).ceil() as usize + 1).clamp(3, 12)
+        } else {
+            10
+        };
+
+        draw_strip(&upper, path, (x0, x1), &shown, m, scale)?;
+
+        let mut chart = ChartBuilder::on(&lower)
+            .margin_left(20)
+            .margin_right(30)
+            .margin_bottom(10)
+            .x_label_area_size(55)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, 0.0..(1.7 * top))
+            .map_err(draw_err(path))?;
         chart
-            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
-            .map_err(draw_err(path))?
-            .label(format!(
-                "mean {} [95 % t CI {}, {}]{us}",
-                num(mean),
-                num(lo),
-                num(hi)
-            ))
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.stroke_width(3)));
-    } else if let Some(mean) = m.mean {
+            .configure_mesh()
+            .disable_x_mesh()
+            .light_line_style(WHITE.mix(0.0))
+            .bold_line_style(BLACK.mix(0.08))
+            .x_labels(x_labels)
+            .x_desc(if us.is_empty() {
+                label.to_string()
+            } else {
+                format!("{label} [{unit_shown}]")
+            })
+            .y_desc("specimens")
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&|v| {
+                if v.fract() == 0.0 {
+                    format!("{v:.0}")
+                } else {
+                    String::new()
+                }
+            })
+            .label_style(("sans-serif", LABEL_FONT))
+            .axis_desc_style(("sans-serif", DESC_FONT))
+            .draw()
+            .map_err(draw_err(path))?;
         chart
-            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+            .draw_series(bars.iter().map(|&(a, b, c)| {
+                Rectangle::new([(a, 0.0), (b, c as f64)], ENSEMBLE.mix(0.85).filled())
+            }))
             .map_err(draw_err(path))?
-            .label(format!("mean {}{us} (no interval: n < 2)", num(mean)))
-            .legend(|(x, y)| Circle::new((x + 8, y), 4, BLACK.filled()));
-    }
-    if let (Some(lo), Some(hi)) = (m.bootstrap_ci95_low, m.bootstrap_ci95_high) {
+            .label(format!("heterogeneous specimens, n = {}", values.len()))
+            .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], ENSEMBLE.filled()));
         chart
-            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
-            .map_err(draw_err(path))?
-            .label(format!(
-                "bootstrap 95 % CI [{}, {}]{us} ({} resamples)",
-                num(lo),
-                num(hi),
-                m.bootstrap_resamples
-            ))
-            .legend(|(x, y)| {
-                PathElement::new(
-                    [(x, y), (x + 16, y)],
-                    RGBColor(130, 130, 130).stroke_width(3),
-                )
-            });
-    }
-    match m.baseline {
-        Some(b) => {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    [(sc(b), 0.0), (sc(b), 1.7 * top)],
-                    10,
-                    6,
-                    BASELINE.stroke_width(2),
-                ))
-                .map_err(draw_err(path))?
-                .label(format!("homogeneous specimen: {}{us}", num(b)))
-                .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BASELINE.stroke_width(2)));
-        }
-        None => {
+            .draw_series(bars.iter().map(|&(a, b, c)| {
+                Rectangle::new([(a, 0.0), (b, c as f64)], BLACK.mix(0.6).stroke_width(1))
+            }))
+            .map_err(draw_err(path))?;
+        if let (Some(mean), Some(lo), Some(hi)) = (m.mean, m.ci95_low, m.ci95_high) {
             chart
                 .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
                 .map_err(draw_err(path))?
-                .label("homogeneous specimen: no value")
-                .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BASELINE.mix(0.3)));
+                .label(format!(
+                    "mean {} [95 % t CI {}, {}]{us}",
+                    num(mean),
+                    num(lo),
+                    num(hi)
+                ))
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.stroke_width(3)));
+        } else if let Some(mean) = m.mean {
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                .map_err(draw_err(path))?
+                .label(format!("mean {}{us} (no interval: n < 2)", num(mean)))
+                .legend(|(x, y)| Circle::new((x + 8, y), 4, BLACK.filled()));
         }
-    }
-    super::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, path)?;
-    root.present().map_err(draw_err(path))?;
-    Ok(())
+        if let (Some(lo), Some(hi)) = (m.bootstrap_ci95_low, m.bootstrap_ci95_high) {
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                .map_err(draw_err(path))?
+                .label(format!(
+                    "bootstrap 95 % CI [{}, {}]{us} ({} resamples)",
+                    num(lo),
+                    num(hi),
+                    m.bootstrap_resamples
+                ))
+                .legend(|(x, y)| {
+                    PathElement::new(
+                        [(x, y), (x + 16, y)],
+                        RGBColor(130, 130, 130).stroke_width(3),
+                    )
+                });
+        }
+        match m.baseline {
+            Some(b) => {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        [(sc(b), 0.0), (sc(b), 1.7 * top)],
+                        10,
+                        6,
+                        BASELINE.stroke_width(2),
+                    ))
+                    .map_err(draw_err(path))?
+                    .label(format!("homogeneous specimen: {}{us}", num(b)))
+                    .legend(|(x, y)| {
+                        PathElement::new([(x, y), (x + 16, y)], BASELINE.stroke_width(2))
+                    });
+            }
+            None => {
+                chart
+                    .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                    .map_err(draw_err(path))?
+                    .label("homogeneous specimen: no value")
+                    .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BASELINE.mix(0.3)));
+            }
+        }
+        super::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, path)?;
+        root.present().map_err(draw_err(path))?;
+        Ok(())
+    })
 }
 
 /// The upper strip: the mean with its t interval (black) and the bootstrap interval (grey)

@@ -39,24 +39,7 @@ pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::Coor
         .border_style(BLACK.mix(0.4))
         .label_font(("sans-serif", LEGEND_FONT))
         .draw()
-        .map_err(draw_err(path))
-}
-
-pub(crate) fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> String + '_ {
-    move |e| format!("{}: drawing failed: {e:?}", path.display())
-}
-
-/// The bitmap backend reports a missing folder only when the picture is saved, as a debug
-/// string; say it plainly first.
-pub(crate) fn check_parent(path: &Path) -> Result<(), String> {
-    match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => Err(format!(
-            "{}: the folder {} does not exist",
-            path.display(),
-            d.display()
-        )),
-        _ => Ok(()),
-    }
+        .map_err(crate::pictures::canvas::draw_err(path))
 }
 
 /// Decimals for tick labels over a span (enough to tell neighbouring ticks apart).

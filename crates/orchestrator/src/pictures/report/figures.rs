@@ -237,7 +237,9 @@ pub fn homogeneous_figures(folder: &EnsembleFolder, out: &Path) -> Vec<Figure> {
         }
         Err(note) => {
             let picture = folder.picture_path(Variant::Homogeneous, base.seed);
-            let copied = std::fs::copy(&picture, out.join(f6.0))
+            let copied = std::fs::read(&picture)
+                .map_err(|e| e.to_string())
+                .and_then(|bytes| crate::fsio::write_bytes(&out.join(f6.0), &bytes))
                 .map(|_| {
                     format!(
                         "The homogeneous specimen's damage at the end time ({what}), the picture the \

@@ -12,7 +12,7 @@ use serde_json::Value;
 
 use crate::analysis::folder::EnsembleFolder;
 use crate::analysis::numbers::{NONE, sig};
-use crate::ensemble::config::{Ensemble, MaterialModel};
+use crate::ensemble::config::Ensemble;
 
 /// One row: the quantity (with its unit), the paper's value, this ensemble's value.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,27 +37,15 @@ struct MaterialValues {
 
 fn material_values(ens: &Ensemble) -> MaterialValues {
     match ens.resolve_material() {
-        Ok(MaterialModel::Cscm(c)) => {
-            let rows = c.rows();
-            let get = |name: &str| rows.iter().find(|r| r.name == name).map(|r| r.value);
-            MaterialValues {
-                density: get("density"),
-                fc: get("fc"),
-                shear: get("g"),
-                bulk: get("k"),
-                poisson: get("poisson"),
-                gft: get("gft"),
-                aggregate: get("aggregate_size"),
-                model: "CSCM (LS-DYNA *MAT_159)",
-            }
-        }
-        Ok(MaterialModel::Elastic(e)) => MaterialValues {
-            density: Some(e.rho0),
-            shear: Some(e.shear),
-            bulk: Some(e.bulk),
-            poisson: Some(e.poisson()),
-            model: "linear elastic",
-            ..MaterialValues::default()
+        Ok(m) => MaterialValues {
+            density: m.parameter("density"),
+            fc: m.parameter("fc"),
+            shear: m.parameter("g"),
+            bulk: m.parameter("k"),
+            poisson: m.parameter("poisson"),
+            gft: m.parameter("gft"),
+            aggregate: m.parameter("aggregate_size"),
+            model: m.name(),
         },
         Err(_) => MaterialValues::default(),
     }
