@@ -14,6 +14,11 @@ bench: build
     target/release/sphmc bench --steps 1000 --threads 2
     target/release/sphmc bench --steps 500 --material cscm
 
+# The fuzz harness at full length: every truncation point and 60 accepted files run (the
+# default suite runs a bounded version of it).
+fuzz:
+    SPHMC_FUZZ=long cargo test --release -p sphmc --test fuzz -- --nocapture
+
 # Long physics checks that stay out of the default suite (ignored tests), in release.
 validate:
     cargo test --release --workspace -- --ignored --nocapture

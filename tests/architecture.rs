@@ -452,7 +452,9 @@ fn no_command_imports_another_command() {
             continue;
         }
         for t in targets {
-            if t.first().map(String::as_str) == Some("commands") && t != from {
+            // commands/mod.rs (the module `commands` itself) holds the arguments' shared
+            // parsers and message formatting; it is no command.
+            if t.first().map(String::as_str) == Some("commands") && t.len() >= 2 && t != from {
                 bad.push(format!("{} -> {}", g.modules[from], g.modules[t]));
             }
         }

@@ -348,16 +348,28 @@ fn bad_input_is_one_line_and_writes_nothing() {
     assert_eq!(listing(&out), before, "a refused run changed the folder");
 }
 
-/// Failure isolation: specimens that go unstable (here every one: `solver.max_steps = 5`
-/// stops each run at step 5 with the solver's own instability error) are rows with their
-/// status and message, the run goes on and succeeds; a rerun does not retry them, and
-/// `--retry-failed` does (deterministically unstable again).
+/// Failure isolation: specimens that go unstable (here every one: without the floor the disc
+/// falls out of a domain padded by only 1 % of its size, the solver's own instability
+/// error) are rows with their status and message, the run goes on and succeeds; a rerun does
+/// not retry them, and `--retry-failed` does (deterministically unstable again).
 #[test]
 fn unstable_specimens_are_rows_and_only_retry_failed_reruns_them() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let tmp = tempdir();
     let d = tmp.path();
-    let file = quick_variant(d, "steps.toml", "cfl = 0.3", "cfl = 0.3\nmax_steps = 5");
+    let falls = quick_variant(
+        d,
+        "falls.toml",
+        "cfl = 0.3",
+        "cfl = 0.3\ndomain_padding = 0.01",
+    );
+    let text = std::fs::read_to_string(&falls).unwrap();
+    let file = d.join("steps.toml");
+    std::fs::write(
+        &file,
+        text.replacen("[floor]", "[floor]\nenabled = false", 1),
+    )
+    .unwrap();
     let f = file.to_str().unwrap();
     let out = d.join("out");
     let o = out.to_str().unwrap();
@@ -372,12 +384,8 @@ fn unstable_specimens_are_rows_and_only_retry_failed_reruns_them() {
     assert_eq!(rows.len(), 4);
     for r in &rows {
         assert_eq!(r.status, Status::Unstable, "seed {}", r.seed);
-        assert!(
-            r.message.contains("exceeded solver.max_steps = 5"),
-            "{}",
-            r.message
-        );
-        assert_eq!(r.steps, 5);
+        assert!(r.message.contains("left the domain"), "{}", r.message);
+        assert!(r.steps > 0 && r.end_time_s < 3.0e-4, "seed {}", r.seed);
     }
     let again = sphmc_ok(&args);
     assert!(

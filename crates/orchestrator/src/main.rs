@@ -38,7 +38,11 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let result = match Cli::parse().command {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(e),
+    };
+    let result = match cli.command {
         Command::Check(a) => sphmc::commands::check::command(&a),
         Command::Specimen(a) => sphmc::commands::specimen::command(&a),
         Command::Bench(a) => sphmc::commands::bench::command(&a),
@@ -52,8 +56,56 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("sphmc: error: {e}");
+            eprintln!("sphmc: error: {}", sphmc::commands::one_line_message(&e));
             ExitCode::from(2)
         }
     }
+}
+
+/// Help and version go to stdout as clap writes them (exit 0); a usage error is one line on
+/// stderr — clap's first line, the valid values or the usage it names, and where to look —
+/// and exit 2.
+fn usage_error(e: clap::Error) -> ExitCode {
+    use clap::error::{ContextKind, ErrorKind};
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        eprintln!(
+            "sphmc: error: a subcommand is required: check, specimen, bench, material, run, \
+             slurm, merge, stats or report (see sphmc --help)"
+        );
+        return ExitCode::from(2);
+    }
+    let rendered = e.render().to_string();
+    let first = rendered
+        .lines()
+        .next()
+        .unwrap_or("invalid command line")
+        .trim()
+        .trim_start_matches("error:")
+        .trim();
+    let mut line = first.trim_end_matches(':').to_string();
+    if e.kind() == ErrorKind::MissingRequiredArgument
+        && let Some(clap::error::ContextValue::Strings(missing)) = e.get(ContextKind::InvalidArg)
+    {
+        line = format!("missing {}", missing.join(", "));
+    }
+    if let Some(clap::error::ContextValue::Strings(valid)) = e.get(ContextKind::ValidValue)
+        && !valid.is_empty()
+        && !line.contains("allowed")
+    {
+        line.push_str(&format!("; allowed: {}", valid.join(", ")));
+    }
+    let usage = rendered
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("Usage: "))
+        .map(|u| format!(" (usage: {u}; see --help)"))
+        .unwrap_or_else(|| " (see sphmc --help)".to_string());
+    eprintln!(
+        "sphmc: error: {}{usage}",
+        sphmc::commands::one_line_message(&line)
+    );
+    ExitCode::from(2)
 }

@@ -141,17 +141,44 @@ pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// digits.
 pub fn short(v: f64) -> String {
     let plain = format!("{v}");
-    if plain.len() <= 12 {
-        plain
-    } else {
-        let sci = format!("{v:e}");
-        // Keep at most 6 significant digits in the mantissa.
-        match sci.split_once('e') {
-            Some((m, e)) if m.len() > 8 => {
-                let m: f64 = m.parse().unwrap_or(f64::NAN);
-                format!("{}e{e}", (m * 1e5).round() / 1e5)
-            }
-            _ => sci,
+    if plain.len() <= 12 || !v.is_finite() {
+        return plain;
+    }
+    let a = v.abs();
+    if (1e-4..1e12).contains(&a) {
+        // Six significant digits, trailing zeros dropped.
+        let decimals = (5 - libm::floor(libm::log10(a)) as i32).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        };
+        return s;
+    }
+    let sci = format!("{v:e}");
+    match sci.split_once('e') {
+        Some((m, e)) if m.len() > 8 => {
+            let m: f64 = m.parse().unwrap_or(f64::NAN);
+            format!("{}e{e}", (m * 1e5).round() / 1e5)
         }
+        _ => sci,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short;
+
+    #[test]
+    fn numbers_for_messages_are_short() {
+        assert_eq!(short(0.25), "0.25");
+        assert_eq!(short(1264.0), "1264");
+        assert_eq!(short(1e308), "1e308");
+        assert_eq!(short(5e-324), "5e-324");
+        assert_eq!(short(3617.2700000000004), "3617.27");
+        assert_eq!(short(21474836.48), "21474836.48");
+        assert_eq!(short(7.378697629483821e19), "7.3787e19");
+        assert_eq!(short(f64::INFINITY), "inf");
     }
 }

@@ -9,7 +9,9 @@
 //! pure functions), [`loops`] (the parallel neighbour loops), [`integrator`], [`wall`],
 //! [`material`], [`geometry`], [`heterogeneity`], [`guard`].
 
+pub mod crack_topology;
 pub mod equations;
+pub mod exact_array;
 pub mod geometry;
 pub mod guard;
 pub mod heterogeneity;

@@ -385,12 +385,13 @@ pub fn summarize(
         } else {
             0.0
         },
+        // Rust's f64 sum starts from -0.0, which an empty sum returns: start from +0.0 so
+        // that "nothing crushed" reads 0, not -0.
         crushed_mass_kg: states
             .iter()
             .zip(masses)
             .filter(|(s, _)| **s == ParticleState::Crushed)
-            .map(|(_, m)| *m)
-            .sum(),
+            .fold(0.0, |acc, (_, m)| acc + *m),
     }
 }
 

@@ -186,8 +186,17 @@ pub fn run<M: Material>(
         if sim.t >= next * (1.0 - 1e-12) || sim.t >= plan.end_time * (1.0 - 1e-12) {
             last = rec.sample(sim, t);
             go_on = on_sample(sim, rec.series.last().expect("just sampled"));
+            // The next output time after t. A step longer than many intervals (an interval
+            // far below the time step) would make this loop crawl, or never end once the
+            // interval is below t's rounding: then the next output is the next step.
+            let mut skipped = 0;
             while next <= sim.t * (1.0 + 1e-12) {
                 next += plan.output_interval;
+                skipped += 1;
+                if skipped == 1024 {
+                    next = sim.t * (1.0 + 2e-12);
+                    break;
+                }
             }
         }
     }

@@ -83,6 +83,7 @@ pub struct SolverSettings {
     /// Evolve h with `dh/dt = (h/3) ∇·v`; otherwise h stays h0.
     pub variable_h: bool,
     /// h is kept within `[h_bounds[0], h_bounds[1]] · h0`.
+    #[serde(deserialize_with = "crate::exact_array::array")]
     pub h_bounds: [f64; 2],
     /// Courant number of the time step `CFL · min h/(c + |v|)`.
     pub cfl: f64,

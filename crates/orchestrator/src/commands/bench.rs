@@ -28,13 +28,24 @@ pub struct BenchArgs {
     pub json: bool,
 }
 
+/// Most timed steps (about ten minutes of one core on the paper's disc).
+const MAX_STEPS: u64 = 100_000;
+
 /// Run `sphmc bench`.
 pub fn command(a: &BenchArgs) -> Result<(), String> {
-    if a.steps == 0 {
-        return Err("--steps: must be at least 1".into());
+    if a.steps == 0 || a.steps > MAX_STEPS {
+        return Err(format!(
+            "--steps: must be between 1 and {MAX_STEPS}, got {}",
+            a.steps
+        ));
     }
-    if a.threads == 0 {
-        return Err("--threads: must be at least 1".into());
+    // More threads than CPUs only time the scheduler; the cap is the machine's own.
+    let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if a.threads == 0 || a.threads > cpus {
+        return Err(format!(
+            "--threads: must be between 1 and the {cpus} CPUs this process may use, got {}",
+            a.threads
+        ));
     }
     let settings = SolverSettings {
         kernel_correction: a.kernel_correction,

@@ -2,7 +2,9 @@
 
 use crate::ensemble::config::{Ensemble, MaterialModel};
 use crate::ensemble::material::UseMaterial;
-use crate::ensemble::specimen::{SpecimenId, lattice_and_masses, simulation};
+use crate::ensemble::specimen::{
+    SpecimenId, available_memory, check_memory, lattice_and_masses, memory_estimate, simulation,
+};
 use sphmc_solver::Vec3;
 use sphmc_solver::material::Material;
 use std::fmt::Write as _;
@@ -14,6 +16,7 @@ use std::time::Instant;
 #[derive(clap::Args, Debug, Clone)]
 pub struct CheckArgs {
     /// The ensemble file (TOML).
+    #[arg(value_parser = crate::commands::path_arg)]
     pub file: PathBuf,
     /// Skip the short calibration run that measures the cost per step here.
     #[arg(long)]
@@ -25,6 +28,61 @@ pub fn command(args: &CheckArgs) -> Result<(), String> {
     let ens = Ensemble::load(&args.file).map_err(|e| e.to_string())?;
     print!("{}", run(&ens, !args.no_calibrate)?);
     Ok(())
+}
+
+/// Units of the file's keys that have one (the README's ensemble-file table).
+const UNITS: &[(&str, &str)] = &[
+    ("dx", "m"),
+    ("diameter", "m"),
+    ("thickness", "m"),
+    ("length", "m"),
+    ("width", "m"),
+    ("size", "m"),
+    ("height", "m"),
+    ("correlation_length", "m"),
+    ("contact_offset", "dx"),
+    ("neighbour_skin", "h0"),
+    ("h_bounds", "h0"),
+    ("min_crack_length", "of the height"),
+];
+
+/// A section of the ensemble as the file's own keys: `key = value unit, ...` (nested tables
+/// as `table.key`; keys left at "none" omitted).
+fn keys(section: &impl serde::Serialize) -> String {
+    fn walk(prefix: &str, v: &serde_json::Value, out: &mut Vec<String>) {
+        match v {
+            serde_json::Value::Object(map) => {
+                for (k, v) in map {
+                    let name = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    walk(&name, v, out);
+                }
+            }
+            serde_json::Value::Null => {}
+            other => {
+                let key = prefix.rsplit('.').next().unwrap_or(prefix);
+                let unit = UNITS
+                    .iter()
+                    .find(|(k, _)| *k == key)
+                    .map_or(String::new(), |(_, u)| format!(" {u}"));
+                let value = match other {
+                    serde_json::Value::String(s) => format!("{s:?}"),
+                    v => v.to_string(),
+                };
+                out.push(format!("{prefix} = {value}{unit}"));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(
+        "",
+        &serde_json::to_value(section).expect("a section serialises"),
+        &mut out,
+    );
+    out.join(", ")
 }
 
 /// Steps of the calibration run that measures the cost of a step of this very specimen.
@@ -49,29 +107,38 @@ pub fn run(ens: &Ensemble, calibrate: bool) -> Result<String, String> {
         &ens.physics_hash()[..16]
     )
     .unwrap();
-    writeln!(s, "geometry          {:?}", ens.geometry()).unwrap();
+    writeln!(s, "geometry          {}", keys(&ens.geometry)).unwrap();
     writeln!(
         s,
         "particles         {n} (dx = {dx} m, h0 = {} m, total mass {mass:.6} kg)",
         ens.solver.h_factor * dx
     )
     .unwrap();
-    writeln!(s, "heterogeneity     {:?}", ens.heterogeneity).unwrap();
+    writeln!(s, "heterogeneity     {}", keys(&ens.heterogeneity)).unwrap();
     writeln!(
         s,
         "impact            {} m/s downwards, gap {} m, gravity {} m/s2",
         ens.impact.speed, ens.impact.gap, ens.impact.gravity
     )
     .unwrap();
-    writeln!(s, "floor             {:?}", ens.floor).unwrap();
-    writeln!(s, "solver            {:?}", ens.solver).unwrap();
-    writeln!(s, "metrics           {:?}", ens.metrics).unwrap();
+    writeln!(s, "floor             {}", keys(&ens.floor)).unwrap();
+    writeln!(s, "solver            {}", keys(&ens.solver)).unwrap();
+    writeln!(s, "metrics           {}", keys(&ens.metrics)).unwrap();
     let material = ens.resolve_material().map_err(|e| e.0)?;
     s.push_str(&material.describe());
     let (c0, rho0) = (material.wave_speed(), material.density());
-    let h0 = ens.solver.h_factor * dx;
-    let dt0 = ens.solver.cfl * h0 / (c0 + ens.impact.speed);
-    let steps = (ens.run.end_time / dt0).ceil();
+    let (dt0, steps) = ens.time_step_estimate(&material);
+    writeln!(
+        s,
+        "memory            about {:.0} MB per specimen running{}",
+        memory_estimate(n) / 1e6,
+        available_memory().map_or(String::new(), |a| format!(
+            " ({:.0} MB available on this machine now)",
+            a / 1e6
+        ))
+    )
+    .unwrap();
+    check_memory(n, 1)?;
     writeln!(s, "time step         {dt0:.4e} s at the start (CFL {} · h0 / (c {c0:.1} m/s + v)); rho0 {rho0} kg/m3", ens.solver.cfl).unwrap();
     writeln!(
         s,
@@ -129,5 +196,9 @@ fn calibration_rate(
         .num_threads(1)
         .build()
         .map_err(|e| e.to_string())?;
-    pool.install(|| material.clone().apply(Calibrate { ens, x, m }))
+    // Timing is not the run: the file's own step limit (which may be below the calibration's
+    // steps) does not apply to it.
+    let mut timed = ens.clone();
+    timed.solver.max_steps = u64::MAX;
+    pool.install(|| material.clone().apply(Calibrate { ens: &timed, x, m }))
 }

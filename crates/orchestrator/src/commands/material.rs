@@ -123,10 +123,10 @@ pub struct MaterialArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub tension_strain: Option<f64>,
     /// Write the curve as CSV (header + one row per step).
-    #[arg(long)]
+    #[arg(value_parser = crate::commands::path_arg, long)]
     pub out: Option<PathBuf>,
     /// Write a PNG plot of stress and damage against strain.
-    #[arg(long)]
+    #[arg(value_parser = crate::commands::path_arg, long)]
     pub plot: Option<PathBuf>,
     /// Print exactly one JSON object on stdout instead of text.
     #[arg(long)]

@@ -20,6 +20,7 @@ use std::path::PathBuf;
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct MergeArgs {
     /// The output folder of `sphmc run` / `sphmc slurm`.
+    #[arg(value_parser = crate::commands::path_arg)]
     pub dir: PathBuf,
     /// Succeed even when requested specimens are missing.
     #[arg(long)]

@@ -10,12 +10,13 @@ use crate::pictures::report::write_report;
 #[derive(clap::Args, Debug, Clone)]
 pub struct ReportArgs {
     /// The output folder of `sphmc run` (holds specimens.parquet, fields/, pictures/).
+    #[arg(value_parser = crate::commands::path_arg)]
     pub dir: PathBuf,
     /// Where to write report.md and the figures (default: DIR/report).
-    #[arg(long, value_name = "DIR2")]
+    #[arg(value_parser = crate::commands::path_arg, long, value_name = "DIR2")]
     pub out: Option<PathBuf>,
     /// A second ensemble's output folder to compare with (a comparison section).
-    #[arg(long, value_name = "DIR")]
+    #[arg(value_parser = crate::commands::path_arg, long, value_name = "DIR")]
     pub compare: Option<PathBuf>,
     /// Seed of the bootstrap intervals (default: the ensemble seed, as `sphmc stats`).
     #[arg(long, value_name = "SEED")]

@@ -56,9 +56,10 @@ pub const DEFAULT_MAX_SPECIMENS: u64 = 1000;
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct RunArgs {
     /// The ensemble file (TOML).
+    #[arg(value_parser = crate::commands::path_arg)]
     pub file: PathBuf,
     /// Output folder [default: results/<ensemble name>/].
-    #[arg(long, value_name = "DIR")]
+    #[arg(value_parser = crate::commands::path_arg, long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Specimens run in parallel [default: $SLURM_CPUS_PER_TASK, else the available CPUs].
     #[arg(long, value_name = "N")]
@@ -221,8 +222,14 @@ fn to_run(owned: &[SpecimenId], done: &[SpecimenResult], retry_failed: bool) -> 
 pub fn execute(plan: &RunPlan) -> Result<String, String> {
     let started = Instant::now();
     let ens = &plan.ens;
-    // Refuse a folder of another ensemble before creating anything.
+    // Refuse a folder of another ensemble, or more specimens at once than the memory holds,
+    // before creating anything.
     inspect(&plan.out, ens, &plan.file)?;
+    let particles = ens
+        .geometry()
+        .lattice(ens.geometry.dx)
+        .map_or(0, |l| l.len());
+    crate::ensemble::specimen::check_memory(particles, plan.jobs)?;
     std::fs::create_dir_all(&plan.out).map_err(|e| {
         format!(
             "--out: cannot create the output folder {}: {e}",

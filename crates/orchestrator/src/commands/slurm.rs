@@ -35,12 +35,13 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct SlurmArgs {
     /// The ensemble file (TOML).
+    #[arg(value_parser = crate::commands::path_arg)]
     pub file: PathBuf,
     /// Number of array tasks (shards).
     #[arg(long, value_name = "N")]
     pub tasks: Option<String>,
     /// Output folder [default: results/<ensemble name>/].
-    #[arg(long, value_name = "DIR")]
+    #[arg(value_parser = crate::commands::path_arg, long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Specimens in parallel per task [default: $SLURM_CPUS_PER_TASK].
     #[arg(long, value_name = "J")]
@@ -61,7 +62,7 @@ pub struct SlurmArgs {
     #[arg(long, value_name = "A..B")]
     pub seeds: Option<String>,
     /// Where to write the script [default: DIR/<ensemble name>.sbatch].
-    #[arg(long, value_name = "SCRIPT")]
+    #[arg(value_parser = crate::commands::path_arg, long, value_name = "SCRIPT")]
     pub output: Option<PathBuf>,
 }
 

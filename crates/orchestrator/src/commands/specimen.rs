@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args, Clone, Debug, Default)]
 pub struct SpecimenOptions {
     /// The ensemble file (TOML).
+    #[arg(value_parser = crate::commands::path_arg)]
     pub file: PathBuf,
     /// Specimen seed (1..2^53); the same seed always gives the same specimen.
     #[arg(long)]
@@ -21,18 +22,18 @@ pub struct SpecimenOptions {
     #[arg(long)]
     pub json: bool,
     /// Write the time series as CSV.
-    #[arg(long, value_name = "OUT.csv")]
+    #[arg(value_parser = crate::commands::path_arg, long, value_name = "OUT.csv")]
     pub timeseries: Option<PathBuf>,
     /// Write VTK snapshots (.vtu per output time, a .pvd series for ParaView) and the damage
     /// picture into this folder.
-    #[arg(long, value_name = "DIR")]
+    #[arg(value_parser = crate::commands::path_arg, long, value_name = "DIR")]
     pub vtk: Option<PathBuf>,
     /// Write the damage picture (PNG) at the end time.
-    #[arg(long, value_name = "FILE.png")]
+    #[arg(value_parser = crate::commands::path_arg, long, value_name = "FILE.png")]
     pub picture: Option<PathBuf>,
     /// Write the specimen's mass histogram and mass map (the paper's Fig. 4 and 5) into this
     /// folder.
-    #[arg(long, value_name = "DIR")]
+    #[arg(value_parser = crate::commands::path_arg, long, value_name = "DIR")]
     pub mass_plots: Option<PathBuf>,
     /// Only print the digest of the specimen's particle masses (no simulation).
     #[arg(long = "mass-digest")]

@@ -13,10 +13,11 @@ use crate::analysis::table::terminal;
 #[derive(clap::Args, Debug, Clone)]
 pub struct StatsArgs {
     /// The output folder of `sphmc run` (holds specimens.parquet).
+    #[arg(value_parser = crate::commands::path_arg)]
     pub dir: PathBuf,
     /// A second ensemble's output folder: compare the two metric by metric (Welch t,
     /// Mann-Whitney U, Kolmogorov-Smirnov).
-    #[arg(long, value_name = "DIR2")]
+    #[arg(value_parser = crate::commands::path_arg, long, value_name = "DIR2")]
     pub compare: Option<PathBuf>,
     /// Seed of the bootstrap intervals, 0..2^53 (default: the ensemble seed, so that the
     /// same folder always gives the same summary).

@@ -17,8 +17,16 @@ use std::path::Path;
 pub use crate::tables::MAX_SEED;
 
 pub use crate::ensemble::input_error::ConfigError;
-use crate::ensemble::input_error::{err, one_line, positive};
+use crate::ensemble::input_error::{err, from_value, one_line, positive};
 pub use crate::ensemble::material::{ElasticInput, MaterialInput, MaterialModel};
+
+/// Longest ensemble name (it names a folder; 255 bytes is the usual file-name limit, and the
+/// shards' and pictures' names add to it).
+pub const MAX_NAME_LEN: usize = 100;
+
+/// How far from the origin, in particle spacings, the specimen may start: 2^32 spacings
+/// leave 20 of a double's 53 bits for positions within a spacing.
+const FARTHEST_IN_SPACINGS: f64 = 4_294_967_296.0;
 
 /// `[ensemble]`: what the sweep is called and how it is seeded.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -63,7 +71,11 @@ pub struct GeometrySection {
     pub length: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub width: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "sphmc_solver::exact_array::optional"
+    )]
     pub size: Option<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axis: Option<Axis>,
@@ -232,6 +244,27 @@ struct Physics<'a> {
     metrics: &'a Thresholds,
 }
 
+/// `distribution = "none"` (or no distribution) takes no parameters: serde ignores the keys
+/// of a unit variant, so they are refused here rather than silently dropped.
+fn check_parameterless_heterogeneity(table: &toml::Table) -> Result<(), ConfigError> {
+    let Some(toml::Value::Table(h)) = table.get("heterogeneity") else {
+        return Ok(());
+    };
+    let none = match h.get("distribution") {
+        None => true,
+        Some(toml::Value::String(d)) => d == "none",
+        Some(_) => false,
+    };
+    match h.keys().find(|k| *k != "distribution") {
+        Some(key) if none => err(format!(
+            "heterogeneity.{key}: unknown key: distribution \"none\" (the homogeneous specimen) \
+             takes no parameters; set a distribution (uniform, normal, lognormal, weibull, \
+             poisson, phases, correlated) or remove the key"
+        )),
+        _ => Ok(()),
+    }
+}
+
 impl Ensemble {
     /// Read and validate an ensemble file.
     pub fn load(path: &Path) -> Result<Ensemble, ConfigError> {
@@ -243,8 +276,12 @@ impl Ensemble {
 
     /// Parse and validate the text of an ensemble file.
     pub fn parse(text: &str) -> Result<Ensemble, ConfigError> {
-        let file: EnsembleFile =
+        // Syntax first (line and column in the message), then the values, each error naming
+        // the field by its path in the file.
+        let table: toml::Table =
             toml::from_str(text).map_err(|e| ConfigError(one_line(&e.to_string())))?;
+        check_parameterless_heterogeneity(&table)?;
+        let file: EnsembleFile = from_value(toml::Value::Table(table), "")?;
         let material = MaterialInput::from_table(file.material)?;
         let e = Ensemble {
             ensemble: file.ensemble,
@@ -271,9 +308,17 @@ impl Ensemble {
                 .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
             || en.name.starts_with('.')
         {
+            // Debug-quoted: a name with a line break or a control character stays one line.
             return err(format!(
-                "ensemble.name: \"{}\" must be non-empty and use only letters, digits, '-', '_' and '.' (it names the output folder)",
+                "ensemble.name: {:?} must be non-empty and use only letters, digits, '-', '_' and '.' (it names the output folder)",
                 en.name
+            ));
+        }
+        if en.name.len() > MAX_NAME_LEN {
+            return err(format!(
+                "ensemble.name: {} characters; at most {MAX_NAME_LEN} (it names the output folder, \
+                 and file systems limit a name to 255 bytes)",
+                en.name.len()
             ));
         }
         if en.seed > MAX_SEED {
@@ -334,6 +379,29 @@ impl Ensemble {
         self.floor
             .validate()
             .map_err(|e| ConfigError(e.to_string()))?;
+        // A double carries 53 bits: coordinates far from the origin lose the particle
+        // spacing (a floor at 1e308 m puts every particle on one point).
+        let far = self.geometry.dx * FARTHEST_IN_SPACINGS;
+        let short = sphmc_solver::guard::short;
+        if self.floor.height.abs() > far {
+            return err(format!(
+                "floor.height: must be within ±{} m of the origin at dx = {} m (so that positions \
+                 still resolve dx), got {}",
+                short(far),
+                short(self.geometry.dx),
+                short(self.floor.height)
+            ));
+        }
+        if self.floor.height.abs() + im.gap > far {
+            return err(format!(
+                "impact.gap: must keep the specimen within ±{} m of the origin at dx = {} m (so \
+                 that positions still resolve dx), got {} with floor.height = {}",
+                short(far),
+                short(self.geometry.dx),
+                short(im.gap),
+                short(self.floor.height)
+            ));
+        }
         self.solver
             .validate()
             .map_err(|e| ConfigError(e.to_string()))?;
@@ -353,7 +421,30 @@ impl Ensemble {
         self.metrics
             .validate()
             .map_err(|e| ConfigError(e.to_string()))?;
+        let material = self.resolve_material()?;
+        let (dt0, steps) = self.time_step_estimate(&material);
+        if steps.is_nan() || steps > self.solver.max_steps as f64 {
+            return err(format!(
+                "run.end_time: {} s is about {} steps of {} s (CFL·h0/(c + v), c = {} m/s), \
+                 more than solver.max_steps = {}; shorten the run or check solver.cfl and the \
+                 stiffness",
+                short(self.run.end_time),
+                short(steps.ceil()),
+                short(dt0),
+                short(material.wave_speed()),
+                self.solver.max_steps
+            ));
+        }
         Ok(())
+    }
+
+    /// The first time step `CFL · h0 / (c + v)` (with the material's wave speed and the
+    /// impact speed) and the steps to the end time at that step: the estimate `check` prints
+    /// and validation holds against `solver.max_steps`.
+    pub fn time_step_estimate(&self, material: &MaterialModel) -> (f64, f64) {
+        let h0 = self.solver.h_factor * self.geometry.dx;
+        let dt0 = self.solver.cfl * h0 / (material.wave_speed() + self.impact.speed);
+        (dt0, (self.run.end_time / dt0).ceil())
     }
 
     /// The solver's geometry (validated at load).
@@ -436,10 +527,7 @@ output_interval = 1e-5
         let e = bad(|s| s.replace("dx = 0.005", "dx = 0.0"));
         assert_eq!(e, "geometry.dx: must be a positive number, got 0");
         let e = bad(|s| s.replace("[run]", "[run]\ncfl = 0.3"));
-        assert!(
-            e.contains("unknown field `cfl`") && e.contains("line"),
-            "{e}"
-        );
+        assert!(e.starts_with("run.cfl: unknown field `cfl`"), "{e}");
         let e = bad(|s| s.replace("end_time = 1e-4", "end_time = 1e-4\noutput_interval = 2"));
         assert!(
             e.contains("duplicate key") || e.contains("output_interval"),
@@ -453,7 +541,7 @@ output_interval = 1e-5
             "{e}"
         );
         let e = bad(|s| s.replace("shear = 12.92e9", "shear = 12.92e9\ncolour = 1"));
-        assert!(e.starts_with("material: ") && e.contains("colour"), "{e}");
+        assert!(e.starts_with("material.colour: unknown field"), "{e}");
         let e = bad(|s| s.replace("thickness = 0.02", "thickness = 0.02\nlength = 1"));
         assert_eq!(
             e,

@@ -506,6 +506,11 @@ fn read_shard(path: &Path, id: SpecimenId, m: &Manifest) -> Result<SpecimenResul
             m.physics_sha256
         ));
     }
+    shard
+        .result
+        .row
+        .check_values()
+        .map_err(|e| format!("{}: {e}; {hint}", path.display()))?;
     if id_of(shard.result.row.variant, shard.result.row.seed) != Some(id) {
         return Err(format!(
             "{}: holds {} seed {}, not what its name says; {hint}",

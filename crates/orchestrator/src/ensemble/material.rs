@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use sphmc_solver::material::cscm::{Cscm, CscmInput, ParamRow};
 use sphmc_solver::material::{Elastic, Material};
 
-use crate::ensemble::input_error::{ConfigError, one_line, positive};
+use crate::ensemble::input_error::{ConfigError, from_value, positive};
 
 /// Elastic material (`model = "elastic"`): density and either (bulk, shear) or (young, poisson).
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -89,11 +89,9 @@ impl MaterialInput {
             None => return Err(ConfigError(format!("material.model: required ({MODELS})"))),
         };
         let value = toml::Value::Table(t);
-        let bad =
-            |e: toml::de::Error| ConfigError(format!("material: {}", one_line(&e.to_string())));
         match model.as_str() {
-            "elastic" => value.try_into().map(MaterialInput::Elastic).map_err(bad),
-            "cscm" => value.try_into().map(MaterialInput::Cscm).map_err(bad),
+            "elastic" => from_value(value, "material.").map(MaterialInput::Elastic),
+            "cscm" => from_value(value, "material.").map(MaterialInput::Cscm),
             other => Err(ConfigError(format!(
                 "material.model: unknown model \"{other}\"; allowed: {MODELS}"
             ))),

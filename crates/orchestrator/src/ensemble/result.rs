@@ -28,6 +28,32 @@ impl SpecimenResult {
             None => (Status::Ok, String::new()),
             Some(e) => (Status::Unstable, e.to_string()),
         };
+        let mut series: Vec<TimeSeriesRow> = outcome
+            .series
+            .iter()
+            .map(|s| TimeSeriesRow::from_sample(seed, variant, s))
+            .collect();
+        // The solver samples valid states only, but a state can be valid and still hold
+        // numbers beyond a double (an energy of a specimen under 1e308 m/s² of gravity): such
+        // a specimen is unstable from its first non-finite sample, and its series ends before.
+        let (status, message) = match series.iter().position(|r| !r.is_finite()) {
+            Some(k) => {
+                let t = series[k].t_s;
+                series.truncate(k);
+                let why = format!(
+                    "non-finite values (beyond double precision) in the time series from t = \
+                     {} s; the series ends before",
+                    sphmc_solver::guard::short(t)
+                );
+                let message = if message.is_empty() {
+                    why
+                } else {
+                    format!("{message}; {why}")
+                };
+                (Status::Unstable, message)
+            }
+            None => (status, message),
+        };
         let row = SpecimenRow {
             seed,
             variant,
@@ -40,11 +66,6 @@ impl SpecimenResult {
             mass_digest: mass_digest.to_string(),
             metrics: MetricValues::of_outcome(outcome),
         };
-        let series = outcome
-            .series
-            .iter()
-            .map(|s| TimeSeriesRow::from_sample(seed, variant, s))
-            .collect();
         SpecimenResult { row, series }
     }
 

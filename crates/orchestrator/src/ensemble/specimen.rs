@@ -205,3 +205,34 @@ impl UseMaterial for RunToEnd<'_, '_> {
         Ok((outcome, sim.p))
     }
 }
+
+/// Memory one specimen of `n` particles needs, bytes: peak resident size measured on the CSCM
+/// disc at 1,264, 10,112 and 80,384 particles (11, 27 and 164 MB: 8 MB plus 1.95 kB a particle,
+/// linear in N), rounded up to 10 MB + 2.5 kB a particle to leave room for the outputs.
+pub fn memory_estimate(n: usize) -> f64 {
+    10e6 + 2.5e3 * n as f64
+}
+
+/// Memory this machine can give a new process now (`MemAvailable` of /proc/meminfo), bytes;
+/// `None` where that is not known.
+pub fn available_memory() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// Refuse `jobs` specimens of `n` particles at once when they would not fit in this machine's
+/// memory.
+pub fn check_memory(n: usize, jobs: usize) -> Result<(), String> {
+    let need = memory_estimate(n) * jobs as f64;
+    match available_memory() {
+        Some(free) if need > free => Err(format!(
+            "{jobs} specimen(s) of {n} particles at once need about {:.0} MB, but this machine \
+             has {:.0} MB available; use fewer --jobs or a larger dx",
+            need / 1e6,
+            free / 1e6
+        )),
+        _ => Ok(()),
+    }
+}

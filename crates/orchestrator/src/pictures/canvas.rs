@@ -25,8 +25,8 @@ pub fn ensure_font() {
 }
 
 /// A plotters error while drawing `path`, as one line.
-pub(crate) fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> String + '_ {
-    move |e| format!("{}: drawing failed: {e:?}", path.display())
+pub(crate) fn draw_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> String + '_ {
+    move |e| format!("{}: drawing failed: {e}", path.display())
 }
 
 /// The bitmap backend reports a missing folder only when the picture is saved, as a debug
@@ -50,6 +50,22 @@ pub(crate) fn png(
     draw: impl FnOnce(&Path) -> Result<(), String>,
 ) -> Result<(), String> {
     check_parent(path)?;
+    // The image encoder reports a folder it cannot write as a nested debug string: find out
+    // first, and say it in a line.
+    let probe = crate::fsio::temp_path(path);
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .and_then(|_| std::fs::remove_file(&probe))
+        .map_err(|e| {
+            let folder = path.parent().filter(|d| !d.as_os_str().is_empty());
+            format!(
+                "cannot write {}: the folder {} does not take new files ({e})",
+                path.display(),
+                folder.map_or(".".into(), |d| d.display().to_string())
+            )
+        })?;
     crate::fsio::produce_atomically(path, draw).map_err(|e| match e {
         crate::fsio::WriteError::Content(message) => message,
         other => other.describe(path),

@@ -57,6 +57,36 @@ pub enum Kind {
     Flag,
 }
 
+/// The admissible values of a metric (null is always admissible for counts and reals).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Range {
+    /// Any finite value.
+    Any,
+    /// Finite and >= 0 (counts, times, volumes, masses, magnitudes).
+    NonNegative,
+    /// In [0, 1] (damages and fractions).
+    Fraction,
+}
+
+impl Range {
+    pub fn admits(&self, v: f64) -> bool {
+        v.is_finite()
+            && match self {
+                Range::Any => true,
+                Range::NonNegative => v >= 0.0,
+                Range::Fraction => (0.0..=1.0).contains(&v),
+            }
+    }
+
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Range::Any => "a finite number",
+            Range::NonNegative => "a finite number >= 0",
+            Range::Fraction => "a number in [0, 1]",
+        }
+    }
+}
+
 /// One metric's value in one row.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Value {
@@ -111,6 +141,8 @@ pub struct Metric {
     pub unit: &'static str,
     pub role: Role,
     pub kind: Kind,
+    /// The values a row may hold (checked when a shard or a table is read back).
+    pub range: Range,
     /// `--until` may stop on its mean (a numeric, uncensored outcome whose relative
     /// precision means something).
     pub stop_rule: bool,
@@ -135,6 +167,7 @@ const ENTRIES: [Metric; N] = [
         unit: "count",
         role: Role::Outcome,
         kind: Kind::Count,
+        range: Range::NonNegative,
         stop_rule: true,
         doc: "Cracks at the end: connected components of cracked, non-crushed particles \
             (initial distance <= 1.5 dx) of at least min_crack_particles.",
@@ -147,6 +180,7 @@ const ENTRIES: [Metric; N] = [
         unit: "count",
         role: Role::Outcome,
         kind: Kind::Count,
+        range: Range::NonNegative,
         stop_rule: true,
         doc: "Particles with brittle damage >= crack_threshold that are not crushed, at the \
             end.",
@@ -159,6 +193,7 @@ const ENTRIES: [Metric; N] = [
         unit: "count",
         role: Role::Outcome,
         kind: Kind::Count,
+        range: Range::NonNegative,
         stop_rule: true,
         doc: "Particles with ductile damage >= crush_threshold, at the end.",
         compute: |o| Value::Count(Some(o.metrics.crushed_particles as i64)),
@@ -170,6 +205,7 @@ const ENTRIES: [Metric; N] = [
         unit: "m^3",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::NonNegative,
         stop_rule: true,
         doc: "Crushed particles times the particle volume V0, m^3.",
         compute: |o| Value::real(o.metrics.crushed_volume_m3),
@@ -181,6 +217,7 @@ const ENTRIES: [Metric; N] = [
         unit: "kg",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::NonNegative,
         stop_rule: true,
         doc: "Mass of the crushed particles, kg.",
         compute: |o| Value::real(o.metrics.crushed_mass_kg),
@@ -192,6 +229,7 @@ const ENTRIES: [Metric; N] = [
         unit: "1",
         role: Role::Event,
         kind: Kind::Flag,
+        range: Range::Any,
         stop_rule: false,
         doc: "A through crack formed before the end time (false when censored).",
         compute: |o| Value::Flag(o.metrics.failed),
@@ -203,6 +241,7 @@ const ENTRIES: [Metric; N] = [
         unit: "s",
         role: Role::Censored,
         kind: Kind::Real,
+        range: Range::NonNegative,
         stop_rule: false,
         doc: "First output time with a through crack, s; null when censored (failed = \
             false): treat as censored data, do not drop.",
@@ -215,6 +254,7 @@ const ENTRIES: [Metric; N] = [
         unit: "s",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::NonNegative,
         // Censored when damage never reaches the onset threshold: its plain mean is biased.
         stop_rule: false,
         doc: "First output time at which any particle's damage reached onset_threshold, s; \
@@ -228,6 +268,7 @@ const ENTRIES: [Metric; N] = [
         unit: "N",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::NonNegative,
         stop_rule: true,
         doc: "Largest interval-mean vertical wall force, N.",
         compute: |o| Value::real(o.metrics.peak_wall_force_n),
@@ -239,6 +280,7 @@ const ENTRIES: [Metric; N] = [
         unit: "s",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::NonNegative,
         stop_rule: true,
         doc: "Time of the peak wall force, s.",
         compute: |o| Value::real(o.metrics.peak_wall_force_time_s),
@@ -250,6 +292,7 @@ const ENTRIES: [Metric; N] = [
         unit: "m/s",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::Any,
         stop_rule: true,
         doc: "Vertical centre-of-mass velocity at the end, m/s (positive: rebounding).",
         compute: |o| Value::real(o.metrics.rebound_velocity_m_per_s),
@@ -261,6 +304,7 @@ const ENTRIES: [Metric; N] = [
         unit: "J",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::NonNegative,
         stop_rule: true,
         doc: "Kinetic energy at the end, J.",
         compute: |o| Value::real(o.metrics.kinetic_energy_j),
@@ -272,6 +316,7 @@ const ENTRIES: [Metric; N] = [
         unit: "J",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::Any,
         stop_rule: true,
         doc: "Internal (strain) energy at the end, J.",
         compute: |o| Value::real(o.metrics.internal_energy_j),
@@ -283,6 +328,7 @@ const ENTRIES: [Metric; N] = [
         unit: "J",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::Any,
         stop_rule: true,
         doc: "Energy dissipated by viscosity, artificial stress and the wall up to the end, J.",
         compute: |o| Value::real(o.metrics.dissipated_energy_j),
@@ -294,6 +340,7 @@ const ENTRIES: [Metric; N] = [
         unit: "1",
         role: Role::Quality,
         kind: Kind::Real,
+        range: Range::Any,
         stop_rule: false,
         doc: "(E(t_end) - E(0)) / E(0) of the total energy ledger, dimensionless.",
         compute: |o| Value::real(o.metrics.energy_balance_error),
@@ -305,6 +352,7 @@ const ENTRIES: [Metric; N] = [
         unit: "1",
         role: Role::Quality,
         kind: Kind::Real,
+        range: Range::NonNegative,
         stop_rule: false,
         doc: "|dp - gravity impulse - wall impulse| / |dp| over the run, dimensionless; null \
             when the run stopped unstable.",
@@ -317,6 +365,7 @@ const ENTRIES: [Metric; N] = [
         unit: "count",
         role: Role::Outcome,
         kind: Kind::Count,
+        range: Range::NonNegative,
         stop_rule: true,
         doc: "Fragments at the end: connected components of intact particles of at least \
             min_crack_particles.",
@@ -329,6 +378,7 @@ const ENTRIES: [Metric; N] = [
         unit: "1",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::Fraction,
         stop_rule: true,
         doc: "Mass of the largest fragment over the body's mass, in [0, 1] (0 if none).",
         compute: |o| Value::real(o.metrics.largest_fragment_mass_fraction),
@@ -340,6 +390,7 @@ const ENTRIES: [Metric; N] = [
         unit: "1",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::Fraction,
         stop_rule: true,
         doc: "Largest scalar damage max(d_brittle, d_ductile) of any particle at the end, in \
             [0, 1].",
@@ -352,6 +403,7 @@ const ENTRIES: [Metric; N] = [
         unit: "1",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::Fraction,
         stop_rule: true,
         doc: "Mean scalar damage over the particles at the end, in [0, 1].",
         compute: |o| Value::real(o.metrics.mean_damage),
@@ -363,6 +415,7 @@ const ENTRIES: [Metric; N] = [
         unit: "count",
         role: Role::Outcome,
         kind: Kind::Count,
+        range: Range::NonNegative,
         stop_rule: true,
         doc: "Particles in the largest crack (0 if none).",
         compute: |o| {
@@ -378,6 +431,7 @@ const ENTRIES: [Metric; N] = [
         unit: "1",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::Fraction,
         stop_rule: true,
         doc: "Extent of the largest crack along the impact direction over the body's height \
             (0 if none).",
@@ -394,6 +448,7 @@ const ENTRIES: [Metric; N] = [
         unit: "m",
         role: Role::Outcome,
         kind: Kind::Real,
+        range: Range::Any,
         // A mean position near the mid-plane (0) has no meaningful relative precision.
         stop_rule: false,
         doc: "Mean horizontal position of the largest crack relative to the vertical \
@@ -412,6 +467,7 @@ pub const TEST_METRIC: Metric = Metric {
     unit: "count",
     role: Role::Outcome,
     kind: Kind::Count,
+    range: Range::NonNegative,
     stop_rule: true,
     doc: "Test builds only: the number of cracked particles squared.",
     compute: |o| {

@@ -43,6 +43,34 @@ impl SpecimenRow {
         self.metrics.real("failure_time_s")
     }
 
+    /// Every value in its range: counts and times >= 0, damages and fractions in [0, 1], all
+    /// finite, a failure time only with `failed` (what a row read back from a shard a person
+    /// may have edited must satisfy). The error names the column.
+    pub fn check_values(&self) -> Result<(), String> {
+        let short = sphmc_solver::guard::short;
+        for (name, v) in [("n_particles", self.n_particles), ("steps", self.steps)] {
+            if v < 0 {
+                return Err(format!("{name}: must be >= 0, got {v}"));
+            }
+        }
+        for (name, v) in [
+            ("end_time_s", self.end_time_s),
+            ("wall_seconds", self.wall_seconds),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!(
+                    "{name}: must be a finite number >= 0, got {}",
+                    short(v)
+                ));
+            }
+        }
+        self.metrics.check()?;
+        if self.failure_time_s().is_some() && !self.failed() {
+            return Err("failure_time_s: given although failed is false".to_string());
+        }
+        Ok(())
+    }
+
     /// Cracks at the end (`crack_count`).
     pub fn crack_count(&self) -> Option<i64> {
         self.metrics.count("crack_count")

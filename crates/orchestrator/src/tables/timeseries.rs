@@ -30,6 +30,22 @@ pub struct TimeSeriesRow {
 
 impl TimeSeriesRow {
     /// Samples are only taken of valid (finite) states, so every value is finite.
+    /// Every number finite (what JSON shards and readers can hold).
+    pub fn is_finite(&self) -> bool {
+        [
+            self.t_s,
+            self.kinetic_energy_j,
+            self.internal_energy_j,
+            self.dissipated_energy_j,
+            self.energy_balance_error,
+            self.wall_force_n,
+            self.com_velocity_z_m_per_s,
+            self.max_damage,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+
     pub fn from_sample(seed: i64, variant: Variant, s: &TimeSample) -> TimeSeriesRow {
         TimeSeriesRow {
             seed,

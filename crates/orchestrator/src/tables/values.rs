@@ -69,6 +69,24 @@ impl MetricValues {
         self.0[i] = value;
     }
 
+    /// Every value within its metric's range ([`crate::tables::metrics::Range`]); the error
+    /// names the metric, what is allowed and what was found.
+    pub fn check(&self) -> Result<(), String> {
+        for (m, v) in self.iter() {
+            if let Some(x) = v.as_f64()
+                && !m.range.admits(x)
+            {
+                return Err(format!(
+                    "{}: must be {}, got {}",
+                    m.column,
+                    m.range.describe(),
+                    sphmc_solver::guard::short(x)
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// (metric, value) pairs in registry order.
     pub fn iter(&self) -> impl Iterator<Item = (&'static Metric, Value)> + '_ {
         METRICS.iter().zip(self.0.iter().copied())

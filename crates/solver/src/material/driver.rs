@@ -286,18 +286,32 @@ pub fn run_with_probe<M: Material, F: Fn(&M::State) -> Option<Probe>>(
     })
 }
 
+/// Largest strain magnitude a path may reach (1000 %: full softening of the smallest
+/// elements takes strains of order 1).
+pub const MAX_STRAIN: f64 = 10.0;
+/// Largest strain rate, 1/s.
+pub const MAX_RATE: f64 = 1e6;
+/// Largest confinement, Pa.
+pub const MAX_CONFINEMENT: f64 = 1e10;
+
 /// Validate the input and lay out the segments.
 fn plan<M: Material>(m: &M, input: &DriverInput) -> Result<Vec<Segment>, DriverError> {
+    // A material point is a small-strain model: a strain beyond 10 (1000 %), a rate beyond
+    // 1e6 /s or a confinement beyond 10 GPa (ten times the cap data the fits rest on) gives
+    // numbers that mean nothing (or overflow), so they are refused.
     let e = input.max_strain;
-    if !(e.is_finite() && e > 0.0) {
+    if !(e.is_finite() && e > 0.0 && e <= MAX_STRAIN) {
         return Err(DriverError(format!(
-            "max_strain: must be a positive finite strain, got {e}"
+            "max_strain: must be a strain in (0, {MAX_STRAIN}], got {}",
+            crate::guard::short(e)
         )));
     }
-    if !(input.strain_rate.is_finite() && input.strain_rate > 0.0) {
+    if !(input.strain_rate.is_finite() && input.strain_rate > 0.0 && input.strain_rate <= MAX_RATE)
+    {
         return Err(DriverError(format!(
-            "strain_rate: must be positive and finite (1/s), got {}",
-            input.strain_rate
+            "strain_rate: must be in (0, {}] 1/s, got {}",
+            crate::guard::short(MAX_RATE),
+            crate::guard::short(input.strain_rate)
         )));
     }
     if input.steps == 0 || input.steps > 10_000_000 {
@@ -307,9 +321,12 @@ fn plan<M: Material>(m: &M, input: &DriverInput) -> Result<Vec<Segment>, DriverE
         )));
     }
     let p = input.confinement;
-    if !(p.is_finite() && p >= 0.0) {
+    if !(p.is_finite() && (0.0..=MAX_CONFINEMENT).contains(&p)) {
         return Err(DriverError(format!(
-            "confinement: must be >= 0 Pa (a compressive lateral stress of magnitude P), got {p}"
+            "confinement: must be in [0, {}] Pa (a compressive lateral stress of magnitude P), \
+             got {}",
+            crate::guard::short(MAX_CONFINEMENT),
+            crate::guard::short(p)
         )));
     }
     let n = input.steps;
@@ -397,9 +414,10 @@ fn plan<M: Material>(m: &M, input: &DriverInput) -> Result<Vec<Segment>, DriverE
         }
         PathKind::TensionThenCompression => {
             let et = input.tension_strain.unwrap_or(e);
-            if !(et.is_finite() && et > 0.0) {
+            if !(et.is_finite() && et > 0.0 && et <= MAX_STRAIN) {
                 return Err(DriverError(format!(
-                    "tension_strain: must be a positive finite strain, got {et}"
+                    "tension_strain: must be a strain in (0, {MAX_STRAIN}], got {}",
+                    crate::guard::short(et)
                 )));
             }
             let total = et + (et + e);

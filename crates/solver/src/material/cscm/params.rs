@@ -211,6 +211,10 @@ macro_rules! cscm_parameters {
             let $fc = given.fc;
             let $dagg = given.aggregate_size;
             $(let $var = $val;)*
+            let overridden: Vec<&'static str> = [$((stringify!($name), o.$name.is_some())),*]
+                .into_iter()
+                .filter_map(|(name, given)| given.then_some(name))
+                .collect();
             $(
                 let $name = take(
                     &mut rows,
@@ -218,6 +222,7 @@ macro_rules! cscm_parameters {
                     $unit,
                     $rule,
                     pick(o.$name, $default, $source),
+                    &overridden,
                 )?;
             )*
             Ok(CscmParams {
@@ -511,9 +516,26 @@ fn take(
     unit: &'static str,
     rule: Admissible,
     s: Sourced,
+    overridden: &[&str],
 ) -> Result<f64, ParamError> {
     let field = format!("overrides.{name}");
-    let v = check(&field, s.value, rule.admits(s.value), &rule.describe(unit))?;
+    let generated = s.source != "override";
+    let v = check(&field, s.value, rule.admits(s.value), &rule.describe(unit)).map_err(|e| {
+        // A generated value that fails follows from what the user did write: say so, and
+        // name it.
+        match (generated, overridden) {
+            (true, []) => e,
+            (true, given) => ParamError {
+                message: format!(
+                    "{} (not given: generated from the overrides {}; check those)",
+                    e.message,
+                    given.join(", ")
+                ),
+                ..e
+            },
+            (false, _) => e,
+        }
+    })?;
     rows.push(ParamRow {
         name,
         value: v,
