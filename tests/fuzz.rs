@@ -541,6 +541,7 @@ fn every_mutation_and_bad_command_line_fails_cleanly_or_runs() {
         "ensemble.json",
         "specimens.parquet",
         "timeseries.parquet",
+        "cracks.parquet",
         "shards",
         "fields",
         "pictures",

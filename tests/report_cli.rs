@@ -65,6 +65,14 @@ fn report_of_the_quick_ensemble() {
     let printed = report(&[dir.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(printed.contains("Conclusion:"), "{printed}");
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    // The threshold sensitivity from the saved fields: 18 rows, the run's pair marked.
+    let sens = md
+        .split("## Threshold sensitivity of the crack metrics")
+        .nth(1)
+        .expect("a sensitivity section");
+    let rows = sens.lines().filter(|l| l.starts_with("| 0.")).count();
+    assert_eq!(rows, 18, "{sens}");
+    assert!(sens.contains("| 0.2 | 0.9 (run) |"), "{sens}");
 
     // Every figure, named after the paper figure it reproduces.
     let mut expected: Vec<String> = [
@@ -180,6 +188,10 @@ fn missing_fields_and_pictures_become_notes() {
     let printed = report(&[bare.to_str().unwrap(), "--compare", other.to_str().unwrap()]);
     let out = bare.join("report");
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        !md.contains("## Threshold sensitivity"),
+        "no fields, no sensitivity"
+    );
     assert!(
         printed.contains("left out fig6_homogeneous_damage.png"),
         "{printed}"

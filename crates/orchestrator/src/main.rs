@@ -31,6 +31,9 @@ enum Command {
     Slurm(sphmc::commands::slurm::SlurmArgs),
     /// Build the tables of an output folder from all its shards.
     Merge(sphmc::commands::merge::MergeArgs),
+    /// Recompute the end-state metrics of a finished run from its saved fields (with new
+    /// thresholds if given) and rewrite its specimens and cracks tables.
+    Metrics(sphmc::commands::metrics::MetricsArgs),
     /// Statistics of an ensemble against its homogeneous baseline (and another ensemble).
     Stats(sphmc::commands::stats::StatsArgs),
     /// Write a report (Markdown and PNG figures) of an ensemble's results.
@@ -50,6 +53,7 @@ fn main() -> ExitCode {
         Command::Run(a) => sphmc::commands::run::command(&a),
         Command::Slurm(a) => sphmc::commands::slurm::command(&a),
         Command::Merge(a) => sphmc::commands::merge::command(&a),
+        Command::Metrics(a) => sphmc::commands::metrics::command(&a),
         Command::Stats(a) => sphmc::commands::stats::command(&a),
         Command::Report(a) => sphmc::commands::report::command(&a),
     };
@@ -74,7 +78,7 @@ fn usage_error(e: clap::Error) -> ExitCode {
     if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
         eprintln!(
             "sphmc: error: a subcommand is required: check, specimen, bench, material, run, \
-             slurm, merge, stats or report (see sphmc --help)"
+             slurm, merge, metrics, stats or report (see sphmc --help)"
         );
         return ExitCode::from(2);
     }

@@ -167,6 +167,7 @@ fn series(rows: &[SpecimenRow]) -> Vec<TimeSeriesRow> {
                 crack_count: if t > 2e-4 { 2 } else { 0 },
                 through_crack: t >= fail,
                 max_damage: (t / 3.0e-4).min(1.0),
+                max_crack_opening_m: (k % 4 == 0).then_some(2e-5 * k as f64),
             });
         }
     }

@@ -21,6 +21,7 @@
 //! Fig. 6 shows as its crushed region, not to the cracks running through the disc that the
 //! paper counts; they still count as cracked particles.
 
+use crate::crack_topology::{CrackTopology, TopologyParams, crack_topology, reaches_fraction};
 use crate::tensor::Vec3;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -282,6 +283,44 @@ impl DamageSummary {
 }
 
 /// Reduce a damage field (creation order) to the metrics of docs/metrics.md §1.
+/// The crack topology (branches, mouths, opening; docs/metrics.md §5) of a damage field:
+/// reference positions from `conn`, current positions `x`, damage and thresholds in creation
+/// order, the minimum crack length as the same fraction of the body's height as the crack
+/// count uses.
+pub fn topology_of(
+    conn: &Connectivity,
+    x: &[Vec3],
+    d_brittle: &[f64],
+    d_ductile: &[f64],
+    t: &Thresholds,
+) -> CrackTopology {
+    let states: Vec<ParticleState> = (0..conn.len())
+        .map(|i| classify(d_brittle[i], d_ductile[i], t))
+        .collect();
+    let cracked: Vec<bool> = states
+        .iter()
+        .map(|s| *s == ParticleState::Cracked)
+        .collect();
+    let crushed: Vec<bool> = states
+        .iter()
+        .map(|s| *s == ParticleState::Crushed)
+        .collect();
+    let (lo_z, hi_z) = conn
+        .x0
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.z), hi.max(p.z))
+        });
+    let height = hi_z - lo_z + conn.dx;
+    let params = TopologyParams {
+        min_crack_length_m: t.min_crack_length * height,
+        min_crack_particles: t.min_crack_particles,
+        through_fraction: t.through_fraction,
+        ..TopologyParams::default()
+    };
+    crack_topology(&conn.x0, x, &cracked, &crushed, conn.dx, &params)
+}
+
 pub fn summarize(
     conn: &Connectivity,
     d_brittle: &[f64],
@@ -309,6 +348,7 @@ pub fn summarize(
             (lo.min(p.x), hi.max(p.x))
         });
     let height = hi_z - lo_z + conn.dx;
+    let height_cells = ((hi_z - lo_z) / conn.dx).round() as usize + 1;
     let (mid_x, mid_z) = (0.5 * (lo_x + hi_x), 0.5 * (lo_z + hi_z));
 
     let cracked: Vec<bool> = states
@@ -330,8 +370,12 @@ pub fn summarize(
             let (zmin, zmax) = span(|p| p.z);
             let (xmin, xmax) = span(|p| p.x);
             let extent = zmax - zmin + conn.dx;
-            let length = extent.max(xmax - xmin + conn.dx);
-            if length < t.min_crack_length * height * (1.0 - 1e-12) {
+            // Thresholds meet lattice quantities in whole cells (docs/metrics.md §5.10): an
+            // extent of 32 of 40 rows is 0.8 of the height whatever the rounding says.
+            let cells = |lo: f64, hi: f64| ((hi - lo) / conn.dx).round() as usize + 1;
+            let extent_cells = cells(zmin, zmax);
+            let length_cells = extent_cells.max(cells(xmin, xmax));
+            if !reaches_fraction(length_cells, t.min_crack_length, height_cells) {
                 return None;
             }
             let k = c.len() as f64;
@@ -343,7 +387,7 @@ pub fn summarize(
                 extent_fraction: extent / height,
                 mean_x_m: mean_x,
                 mean_z_m: mean_z,
-                through: extent >= t.through_fraction * height,
+                through: reaches_fraction(extent_cells, t.through_fraction, height_cells),
             })
         })
         .collect();
@@ -428,6 +472,48 @@ mod tests {
             .position(|p| p.x == 0.5 && p.z == 0.5 && p.y == -0.5)
             .unwrap();
         assert_eq!(c.of(i).len(), 13);
+    }
+
+    /// The paper's disc spacing: a crack over 32 of 40 rows is 0.8 of the height in whole
+    /// rows, a through crack at through_fraction 0.8, although the positions' arithmetic
+    /// gives an extent fraction of 0.7999999999999999 (docs/metrics.md §5.10); 31 rows is not.
+    #[test]
+    fn through_cracks_are_decided_in_whole_lattice_rows() {
+        let dx = 2.5e-3;
+        let mut x = Vec::new();
+        for k in 0..40 {
+            for j in 0..2 {
+                for i in 0..10 {
+                    let c = |n: usize, m: usize| (n as f64 + 0.5 - m as f64 / 2.0) * dx;
+                    x.push(Vec3::new(c(i, 10), c(j, 2), c(k, 40)));
+                }
+            }
+        }
+        let c = Connectivity::new(&x, dx);
+        let t = Thresholds {
+            min_crack_particles: Some(4),
+            ..Thresholds::default()
+        };
+        let m = vec![1.0; x.len()];
+        for (rows, through) in [(32, true), (31, false)] {
+            let top = x[0].z + (rows as f64 - 0.5) * dx;
+            let (b, d) = field(&x, |p| {
+                let cracked = (p.x - 0.5 * dx).abs() < 1e-9 && p.z < top;
+                (if cracked { 1.0 } else { 0.0 }, 0.0)
+            });
+            let s = summarize(&c, &b, &d, &m, &t);
+            assert_eq!(s.cracks.len(), 1);
+            assert_eq!(s.cracks[0].through, through, "{rows} rows");
+        }
+    }
+
+    /// Nothing crushed is 0 kg, not -0 (Rust's f64 sum of nothing is -0.0).
+    #[test]
+    fn no_crushing_is_a_positive_zero() {
+        let (x, c) = slab();
+        let (b, d) = field(&x, |_| (0.0, 0.0));
+        let s = summarize(&c, &b, &d, &vec![1.0; x.len()], &Thresholds::default());
+        assert_eq!(s.crushed_mass_kg.to_bits(), 0.0f64.to_bits());
     }
 
     #[test]

@@ -1,8 +1,9 @@
 //! Running a specimen to its end time and reducing it to metrics and a time series.
 
+use crate::crack_topology::CrackTopology;
 use crate::guard::SimError;
 use crate::material::Material;
-use crate::metrics::{Connectivity, DamageSummary, Thresholds, summarize};
+use crate::metrics::{Connectivity, DamageSummary, Thresholds, summarize, topology_of};
 use crate::simulation::{Energies, Simulation};
 use crate::tensor::Vec3;
 use serde::{Deserialize, Serialize};
@@ -36,6 +37,8 @@ pub struct TimeSample {
     pub crack_count: usize,
     pub through_crack: bool,
     pub max_damage: f64,
+    /// Opening of the widest crack path (docs/metrics.md §5.7), m; `None` when there is none.
+    pub max_crack_opening_m: Option<f64>,
 }
 
 /// The per-specimen metrics of docs/metrics.md §1 (SI units in the names).
@@ -70,6 +73,8 @@ pub struct SpecimenMetrics {
     pub mean_damage: f64,
     /// The cracks at the end time, largest first.
     pub cracks: Vec<crate::metrics::Crack>,
+    /// The crack topology at the end time (branches, mouths, opening; docs/metrics.md §5).
+    pub topology: CrackTopology,
 }
 
 /// What a run produced: metrics at the end (or at the failure), the time series, and the
@@ -97,13 +102,28 @@ struct Recorder {
 }
 
 impl Recorder {
-    fn sample<M: Material>(&mut self, sim: &Simulation<M>, t: &Thresholds) -> DamageSummary {
+    fn sample<M: Material>(
+        &mut self,
+        sim: &Simulation<M>,
+        t: &Thresholds,
+    ) -> (DamageSummary, CrackTopology) {
         let p = &sim.p;
+        let (d_brittle, d_ductile) = (
+            p.in_creation_order(&p.d_brittle),
+            p.in_creation_order(&p.d_ductile),
+        );
         let d = summarize(
             &self.conn,
-            &p.in_creation_order(&p.d_brittle),
-            &p.in_creation_order(&p.d_ductile),
+            &d_brittle,
+            &d_ductile,
             &p.in_creation_order(&p.m),
+            t,
+        );
+        let topology = topology_of(
+            &self.conn,
+            &p.in_creation_order(&p.x),
+            &d_brittle,
+            &d_ductile,
             t,
         );
         let e = sim.energies();
@@ -138,8 +158,9 @@ impl Recorder {
             crack_count: d.crack_count(),
             through_crack: d.has_through_crack(),
             max_damage: d.max_damage,
+            max_crack_opening_m: topology.max_crack_opening_m,
         });
-        d
+        (d, topology)
     }
 }
 
@@ -149,6 +170,56 @@ fn balance(e: &Energies, e0: &Energies) -> f64 {
     } else {
         0.0
     }
+}
+
+/// The metrics of an end state (damage summary and crack topology of the same state) with the
+/// time-history fields (failure and onset times, wall force, energies, rebound) zero or
+/// `None`: those need the run. One mapping for the run and for a state rebuilt from saved
+/// fields, so that both give the same values.
+fn end_state(last: DamageSummary, topology: CrackTopology, dx: f64) -> SpecimenMetrics {
+    let dx3 = dx * dx * dx;
+    SpecimenMetrics {
+        crack_count: last.crack_count(),
+        cracked_particles: last.cracked_particles,
+        crushed_particles: last.crushed_particles,
+        crushed_volume_m3: last.crushed_particles as f64 * dx3,
+        crushed_mass_kg: last.crushed_mass_kg,
+        failed: false,
+        failure_time_s: None,
+        damage_onset_time_s: None,
+        peak_wall_force_n: 0.0,
+        peak_wall_force_time_s: 0.0,
+        rebound_velocity_m_per_s: 0.0,
+        kinetic_energy_j: 0.0,
+        internal_energy_j: 0.0,
+        dissipated_energy_j: 0.0,
+        energy_balance_error: 0.0,
+        impulse_balance_error: None,
+        fragment_count: last.fragment_count,
+        largest_fragment_mass_fraction: last.largest_fragment_mass_fraction,
+        max_damage: last.max_damage,
+        mean_damage: last.mean_damage,
+        cracks: last.cracks,
+        topology,
+    }
+}
+
+/// The end-state metrics ([`end_state`]) of a state given as arrays in creation order:
+/// reference and current positions, brittle and ductile damage, masses (what a specimen's
+/// saved fields hold), with thresholds `t`.
+pub fn end_state_metrics(
+    x0: &[Vec3],
+    x: &[Vec3],
+    d_brittle: &[f64],
+    d_ductile: &[f64],
+    masses: &[f64],
+    dx: f64,
+    t: &Thresholds,
+) -> SpecimenMetrics {
+    let conn = Connectivity::new(x0, dx);
+    let summary = summarize(&conn, d_brittle, d_ductile, masses, t);
+    let topology = topology_of(&conn, x, d_brittle, d_ductile, t);
+    end_state(summary, topology, dx)
 }
 
 /// Run `sim` to `plan.end_time`, sampling every `plan.output_interval` (and at t = 0 and the
@@ -174,7 +245,7 @@ pub fn run<M: Material>(
         peak_force: (0.0, 0.0),
     };
     let t = &plan.thresholds;
-    let mut last = rec.sample(sim, t);
+    let (mut last, mut last_topology) = rec.sample(sim, t);
     let mut go_on = on_sample(sim, rec.series.last().expect("just sampled"));
     let mut next = sim.t + plan.output_interval;
     let mut error = None;
@@ -184,7 +255,7 @@ pub fn run<M: Material>(
             break;
         }
         if sim.t >= next * (1.0 - 1e-12) || sim.t >= plan.end_time * (1.0 - 1e-12) {
-            last = rec.sample(sim, t);
+            (last, last_topology) = rec.sample(sim, t);
             go_on = on_sample(sim, rec.series.last().expect("just sampled"));
             // The next output time after t. A step longer than many intervals (an interval
             // far below the time step) would make this loop crawl, or never end once the
@@ -222,13 +293,7 @@ pub fn run<M: Material>(
         };
         (e, last_sample.com_velocity_z_m_per_s, None)
     };
-    let dx3 = sim.dx * sim.dx * sim.dx;
     let metrics = SpecimenMetrics {
-        crack_count: last.crack_count(),
-        cracked_particles: last.cracked_particles,
-        crushed_particles: last.crushed_particles,
-        crushed_volume_m3: last.crushed_particles as f64 * dx3,
-        crushed_mass_kg: last.crushed_mass_kg,
         failed: rec.failure_time.is_some(),
         failure_time_s: rec.failure_time,
         damage_onset_time_s: rec.onset_time,
@@ -240,11 +305,7 @@ pub fn run<M: Material>(
         dissipated_energy_j: e.viscous + e.artificial_stress + e.wall,
         energy_balance_error: balance(&e, &rec.e0),
         impulse_balance_error: impulse_err,
-        fragment_count: last.fragment_count,
-        largest_fragment_mass_fraction: last.largest_fragment_mass_fraction,
-        max_damage: last.max_damage,
-        mean_damage: last.mean_damage,
-        cracks: last.cracks,
+        ..end_state(last, last_topology, sim.dx)
     };
     let end_time = if error.is_none() {
         sim.t

@@ -12,5 +12,6 @@ pub mod files;
 pub mod folder;
 pub mod numbers;
 pub mod rows;
+pub mod sensitivity;
 pub mod summary;
 pub mod table;

@@ -6,6 +6,7 @@ pub mod bench;
 pub mod check;
 pub mod material;
 pub mod merge;
+pub mod metrics;
 pub mod report;
 pub mod run;
 pub mod slurm;

@@ -219,6 +219,12 @@ pub fn run(opts: &SpecimenOptions) -> Result<String, String> {
                 );
             }
         }
+        s += &format!(
+            "crack topology    {} branches, {} mouths, largest opening {}\n",
+            row.metrics.count("crack_branches").unwrap_or(0),
+            row.metrics.count("crack_mouths").unwrap_or(0),
+            f(row.metrics.real("max_crack_opening_m"), "m")
+        );
         s += &format!("failed            {}\n", row.failed());
         s += &format!(
             "failure time      {}\n",
@@ -297,11 +303,11 @@ fn check_writable_file(path: &Path) -> Result<(), String> {
 /// The time series as CSV with a header row (column names as in timeseries.parquet).
 pub fn write_timeseries_csv(path: &Path, rows: &[TimeSeriesRow]) -> Result<(), String> {
     let mut out = String::from(
-        "seed,variant,t_s,step,kinetic_energy_j,internal_energy_j,dissipated_energy_j,energy_balance_error,wall_force_n,com_velocity_z_m_per_s,cracked_particles,crushed_particles,crack_count,through_crack,max_damage\n",
+        "seed,variant,t_s,step,kinetic_energy_j,internal_energy_j,dissipated_energy_j,energy_balance_error,wall_force_n,com_velocity_z_m_per_s,cracked_particles,crushed_particles,crack_count,through_crack,max_damage,max_crack_opening_m\n",
     );
     for r in rows {
         out += &format!(
-            "{},{},{:e},{},{:e},{:e},{:e},{:e},{:e},{:e},{},{},{},{},{:e}\n",
+            "{},{},{:e},{},{:e},{:e},{:e},{:e},{:e},{:e},{},{},{},{},{:e},{}\n",
             r.seed,
             r.variant,
             r.t_s,
@@ -316,7 +322,9 @@ pub fn write_timeseries_csv(path: &Path, rows: &[TimeSeriesRow]) -> Result<(), S
             r.crushed_particles,
             r.crack_count,
             r.through_crack,
-            r.max_damage
+            r.max_damage,
+            r.max_crack_opening_m
+                .map_or(String::new(), |v| format!("{v:e}"))
         );
     }
     crate::fsio::write_bytes(path, out.as_bytes())

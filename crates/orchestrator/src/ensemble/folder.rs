@@ -9,7 +9,8 @@
 //!   shards/<variant>_<seed>.json  one finished specimen (row + time series): the commit point
 //!   fields/<variant>_<seed>.parquet  its final particle fields
 //!   pictures/<variant>_<seed>.png    its damage picture (if output.damage_pictures)
-//!   specimens.parquet, timeseries.parquet   built from all shards (run, or merge)
+//!   specimens.parquet, timeseries.parquet, cracks.parquet   built from all shards (run, or
+//!                                 merge)
 //!   logs/%A_%a.out                Slurm task logs (`sphmc slurm`)
 //!   <name>.sbatch                 the job-array script (`sphmc slurm`)
 //! ```
@@ -54,9 +55,11 @@ pub const PICTURES_DIR: &str = "pictures";
 pub const LOGS_DIR: &str = "logs";
 pub const SPECIMENS_TABLE: &str = "specimens.parquet";
 pub const TIMESERIES_TABLE: &str = "timeseries.parquet";
+pub const CRACKS_TABLE: &str = "cracks.parquet";
 
 /// Version of the manifest and shard layouts; a folder of another version is refused.
-pub const FORMAT: u32 = 1;
+/// 2: shards hold the crack paths, rows the crack-topology metrics.
+pub const FORMAT: u32 = 2;
 
 /// What an output folder holds results of.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -414,6 +417,9 @@ impl OutputDir {
         tables::write_specimens(&self.root.join(SPECIMENS_TABLE), &rows, &meta)
             .map_err(|e| e.to_string())?;
         tables::write_timeseries(&self.root.join(TIMESERIES_TABLE), &series, &meta)
+            .map_err(|e| e.to_string())?;
+        let cracks: Vec<_> = results.iter().flat_map(|r| r.cracks.clone()).collect();
+        tables::write_cracks(&self.root.join(CRACKS_TABLE), &cracks, &meta)
             .map_err(|e| e.to_string())?;
         Ok(missing)
     }

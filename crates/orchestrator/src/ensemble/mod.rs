@@ -6,6 +6,7 @@ pub mod folder;
 pub mod input_error;
 pub mod material;
 pub mod progress;
+pub mod remetrics;
 pub mod result;
 pub mod runner;
 pub mod seeds;

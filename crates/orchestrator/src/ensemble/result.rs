@@ -1,17 +1,21 @@
-//! What one specimen produced: its row of `specimens.parquet` and its time series — what a
-//! shard file holds. The rows themselves and their layouts are in [`crate::tables`]; every
+//! What one specimen produced: its row of `specimens.parquet`, its time series and its crack
+//! paths — what a shard file holds. The rows themselves and their layouts are in [`crate::tables`]; every
 //! metric is computed by its entry in the registry ([`crate::tables::metrics`]).
 
 use serde::{Deserialize, Serialize};
 use sphmc_solver::run::RunOutcome;
 
-use crate::tables::{MetricValues, SpecimenRow, Status, TimeSeriesRow, Variant};
+use crate::tables::{
+    CrackRow, MetricValues, SpecimenRow, Status, TimeSeriesRow, Variant, crack_rows,
+};
 
 /// Everything one specimen produced: its table row and its time series.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SpecimenResult {
     pub row: SpecimenRow,
     pub series: Vec<TimeSeriesRow>,
+    /// Its crack paths at the end time (`cracks.parquet`).
+    pub cracks: Vec<CrackRow>,
 }
 
 impl SpecimenResult {
@@ -66,7 +70,12 @@ impl SpecimenResult {
             mass_digest: mass_digest.to_string(),
             metrics: MetricValues::of_outcome(outcome),
         };
-        SpecimenResult { row, series }
+        let cracks = crack_rows(seed, variant, &outcome.metrics.topology);
+        SpecimenResult {
+            row,
+            series,
+            cracks,
+        }
     }
 
     /// A specimen that could not be run at all (status "error", every metric null).
@@ -90,6 +99,7 @@ impl SpecimenResult {
                 metrics: MetricValues::missing(),
             },
             series: Vec::new(),
+            cracks: Vec::new(),
         }
     }
 }

@@ -113,8 +113,9 @@ mod tests {
     }
 
     /// The names `--until` accepts are the registry's stop-rule metrics: the seventeen
-    /// uncensored outcomes it has always taken, then (in test builds) the registry's test
-    /// metric, which no code here names; each is a column of the specimens table.
+    /// uncensored outcomes it has always taken, the crack branches and mouths, then (in test
+    /// builds) the registry's test metric, which no code here names; each is a column of the
+    /// specimens table.
     #[test]
     fn accepted_names_come_from_the_registry() {
         let names: Vec<&str> = stop_rule_metrics().map(|m| m.column).collect();
@@ -140,8 +141,9 @@ mod tests {
                 "largest_crack_extent_fraction",
             ]
         );
+        assert_eq!(names[17..19], ["crack_branches", "crack_mouths"]);
         let test_metric = crate::tables::metrics::TEST_METRIC.column;
-        assert_eq!(names[17..], [test_metric]);
+        assert_eq!(names[19..], [test_metric]);
         let u = parse_until(&format!("{test_metric}:0.1")).unwrap();
         assert_eq!(u.metric, test_metric);
         let cols: Vec<&str> = crate::tables::column_docs().iter().map(|d| d.0).collect();

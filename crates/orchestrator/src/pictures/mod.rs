@@ -2,6 +2,7 @@
 //! font), damage and mass pictures, statistical plots, the Markdown report, VTK snapshots.
 
 pub mod canvas;
+pub mod crack_overlay;
 pub mod damage;
 pub mod face_map;
 pub mod mass;

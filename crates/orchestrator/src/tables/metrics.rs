@@ -146,6 +146,9 @@ pub struct Metric {
     /// `--until` may stop on its mean (a numeric, uncensored outcome whose relative
     /// precision means something).
     pub stop_rule: bool,
+    /// A property of the end state alone (recomputable from the saved fields, `sphmc
+    /// metrics`), as opposed to the time history (failure and onset times, forces, energies).
+    pub end_state: bool,
     /// Unit and meaning, as the table's column documentation (README's column table).
     pub doc: &'static str,
     /// The value of a finished (ok or unstable) specimen.
@@ -156,7 +159,7 @@ pub struct Metric {
 pub const LABEL_WIDTH: usize = 20;
 
 /// Number of metrics in a normal build.
-const N: usize = 23;
+const N: usize = 26;
 
 /// The metrics, in column order.
 const ENTRIES: [Metric; N] = [
@@ -169,6 +172,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Count,
         range: Range::NonNegative,
         stop_rule: true,
+        end_state: true,
         doc: "Cracks at the end: connected components of cracked, non-crushed particles \
             (initial distance <= 1.5 dx) of at least min_crack_particles.",
         compute: |o| Value::Count(Some(o.metrics.crack_count as i64)),
@@ -182,6 +186,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Count,
         range: Range::NonNegative,
         stop_rule: true,
+        end_state: true,
         doc: "Particles with brittle damage >= crack_threshold that are not crushed, at the \
             end.",
         compute: |o| Value::Count(Some(o.metrics.cracked_particles as i64)),
@@ -195,6 +200,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Count,
         range: Range::NonNegative,
         stop_rule: true,
+        end_state: true,
         doc: "Particles with ductile damage >= crush_threshold, at the end.",
         compute: |o| Value::Count(Some(o.metrics.crushed_particles as i64)),
     },
@@ -207,6 +213,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::NonNegative,
         stop_rule: true,
+        end_state: true,
         doc: "Crushed particles times the particle volume V0, m^3.",
         compute: |o| Value::real(o.metrics.crushed_volume_m3),
     },
@@ -219,6 +226,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::NonNegative,
         stop_rule: true,
+        end_state: true,
         doc: "Mass of the crushed particles, kg.",
         compute: |o| Value::real(o.metrics.crushed_mass_kg),
     },
@@ -231,6 +239,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Flag,
         range: Range::Any,
         stop_rule: false,
+        end_state: false,
         doc: "A through crack formed before the end time (false when censored).",
         compute: |o| Value::Flag(o.metrics.failed),
     },
@@ -243,6 +252,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::NonNegative,
         stop_rule: false,
+        end_state: false,
         doc: "First output time with a through crack, s; null when censored (failed = \
             false): treat as censored data, do not drop.",
         compute: |o| Value::Real(o.metrics.failure_time_s),
@@ -257,6 +267,7 @@ const ENTRIES: [Metric; N] = [
         range: Range::NonNegative,
         // Censored when damage never reaches the onset threshold: its plain mean is biased.
         stop_rule: false,
+        end_state: false,
         doc: "First output time at which any particle's damage reached onset_threshold, s; \
             null when it never did.",
         compute: |o| Value::Real(o.metrics.damage_onset_time_s),
@@ -270,6 +281,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::NonNegative,
         stop_rule: true,
+        end_state: false,
         doc: "Largest interval-mean vertical wall force, N.",
         compute: |o| Value::real(o.metrics.peak_wall_force_n),
     },
@@ -282,6 +294,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::NonNegative,
         stop_rule: true,
+        end_state: false,
         doc: "Time of the peak wall force, s.",
         compute: |o| Value::real(o.metrics.peak_wall_force_time_s),
     },
@@ -294,6 +307,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::Any,
         stop_rule: true,
+        end_state: false,
         doc: "Vertical centre-of-mass velocity at the end, m/s (positive: rebounding).",
         compute: |o| Value::real(o.metrics.rebound_velocity_m_per_s),
     },
@@ -306,6 +320,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::NonNegative,
         stop_rule: true,
+        end_state: false,
         doc: "Kinetic energy at the end, J.",
         compute: |o| Value::real(o.metrics.kinetic_energy_j),
     },
@@ -318,6 +333,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::Any,
         stop_rule: true,
+        end_state: false,
         doc: "Internal (strain) energy at the end, J.",
         compute: |o| Value::real(o.metrics.internal_energy_j),
     },
@@ -330,6 +346,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::Any,
         stop_rule: true,
+        end_state: false,
         doc: "Energy dissipated by viscosity, artificial stress and the wall up to the end, J.",
         compute: |o| Value::real(o.metrics.dissipated_energy_j),
     },
@@ -342,6 +359,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::Any,
         stop_rule: false,
+        end_state: false,
         doc: "(E(t_end) - E(0)) / E(0) of the total energy ledger, dimensionless.",
         compute: |o| Value::real(o.metrics.energy_balance_error),
     },
@@ -354,6 +372,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::NonNegative,
         stop_rule: false,
+        end_state: false,
         doc: "|dp - gravity impulse - wall impulse| / |dp| over the run, dimensionless; null \
             when the run stopped unstable.",
         compute: |o| Value::Real(o.metrics.impulse_balance_error.filter(|v| v.is_finite())),
@@ -367,6 +386,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Count,
         range: Range::NonNegative,
         stop_rule: true,
+        end_state: true,
         doc: "Fragments at the end: connected components of intact particles of at least \
             min_crack_particles.",
         compute: |o| Value::Count(Some(o.metrics.fragment_count as i64)),
@@ -380,6 +400,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::Fraction,
         stop_rule: true,
+        end_state: true,
         doc: "Mass of the largest fragment over the body's mass, in [0, 1] (0 if none).",
         compute: |o| Value::real(o.metrics.largest_fragment_mass_fraction),
     },
@@ -392,6 +413,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::Fraction,
         stop_rule: true,
+        end_state: true,
         doc: "Largest scalar damage max(d_brittle, d_ductile) of any particle at the end, in \
             [0, 1].",
         compute: |o| Value::real(o.metrics.max_damage),
@@ -405,6 +427,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::Fraction,
         stop_rule: true,
+        end_state: true,
         doc: "Mean scalar damage over the particles at the end, in [0, 1].",
         compute: |o| Value::real(o.metrics.mean_damage),
     },
@@ -417,6 +440,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Count,
         range: Range::NonNegative,
         stop_rule: true,
+        end_state: true,
         doc: "Particles in the largest crack (0 if none).",
         compute: |o| {
             Value::Count(Some(
@@ -433,6 +457,7 @@ const ENTRIES: [Metric; N] = [
         kind: Kind::Real,
         range: Range::Fraction,
         stop_rule: true,
+        end_state: true,
         doc: "Extent of the largest crack along the impact direction over the body's height \
             (0 if none).",
         compute: |o| {
@@ -451,9 +476,61 @@ const ENTRIES: [Metric; N] = [
         range: Range::Any,
         // A mean position near the mid-plane (0) has no meaningful relative precision.
         stop_rule: false,
+        end_state: true,
         doc: "Mean horizontal position of the largest crack relative to the vertical \
             mid-plane, m; null if there is no crack.",
         compute: |o| Value::Real(o.metrics.cracks.first().map(|c| c.mean_x_m)),
+    },
+    Metric {
+        column: "crack_branches",
+        label: "crack branches",
+        name: "number of crack branches",
+        unit: "count",
+        role: Role::Outcome,
+        kind: Kind::Count,
+        range: Range::NonNegative,
+        stop_rule: true,
+        end_state: true,
+        doc: "Crack paths at the end: edges of the crack skeleton on the disc's face, between \
+            junctions and ends, at least min_crack_length long (docs/metrics.md §5.5).",
+        compute: |o| Value::Count(Some(o.metrics.topology.crack_branches as i64)),
+    },
+    Metric {
+        column: "crack_mouths",
+        label: "crack mouths",
+        name: "number of crack mouths",
+        unit: "count",
+        role: Role::Outcome,
+        kind: Kind::Count,
+        range: Range::NonNegative,
+        stop_rule: true,
+        end_state: true,
+        doc: "Places where cracks reach the free surface outside the contact zone, at the end \
+            (the marginal cracks; docs/metrics.md §5.6).",
+        compute: |o| Value::Count(Some(o.metrics.topology.crack_mouths as i64)),
+    },
+    Metric {
+        column: "max_crack_opening_m",
+        label: "max crack opening",
+        name: "largest crack opening",
+        unit: "m",
+        role: Role::Outcome,
+        kind: Kind::Real,
+        range: Range::Any,
+        // Null without a crack, and near 0 for a crack that does not open: no relative
+        // precision to stop on.
+        stop_rule: false,
+        end_state: true,
+        doc: "Largest separation across a crack path in the deformed configuration at the end, \
+            m (docs/metrics.md §5.7); null when there is no crack path.",
+        compute: |o| {
+            Value::Real(
+                o.metrics
+                    .topology
+                    .max_crack_opening_m
+                    .filter(|v| v.is_finite()),
+            )
+        },
     },
 ];
 
@@ -469,6 +546,7 @@ pub const TEST_METRIC: Metric = Metric {
     kind: Kind::Count,
     range: Range::NonNegative,
     stop_rule: true,
+    end_state: true,
     doc: "Test builds only: the number of cracked particles squared.",
     compute: |o| {
         let n = o.metrics.cracked_particles as i64;

@@ -18,6 +18,7 @@
 //! constructors already turn non-finite metrics into nulls, which is what readers expect.
 
 mod column;
+mod cracks;
 mod error;
 mod fields;
 mod io;
@@ -39,6 +40,7 @@ use arrow_schema::SchemaRef;
 
 use layout::TableRow;
 
+pub use cracks::{CrackRow, crack_rows};
 pub use fields::{FieldRow, field_rows, particles_from_fields};
 pub use specimens::SpecimenRow;
 pub use status::{Named, Status, Variant};
@@ -117,8 +119,28 @@ pub fn column_docs() -> Vec<(&'static str, &'static str, &'static str)> {
     SpecimenRow::column_docs()
         .into_iter()
         .chain(TimeSeriesRow::column_docs())
+        .chain(CrackRow::column_docs())
         .map(|d| (d.qualified_name, d.label, d.meaning))
         .collect()
+}
+
+/// Write `cracks.parquet` (one row per crack path of every specimen).
+pub fn write_cracks(
+    path: &Path,
+    rows: &[CrackRow],
+    meta: &TableMetadata,
+) -> Result<(), TableError> {
+    io::write_table(path, rows, meta)
+}
+
+/// Read `cracks.parquet` with its metadata (errors as [`read_specimens`]).
+pub fn read_cracks(path: &Path) -> Result<(Vec<CrackRow>, TableMetadata), TableError> {
+    io::read_table(path)
+}
+
+/// The Arrow schema of `cracks.parquet`.
+pub fn cracks_schema() -> SchemaRef {
+    io::schema::<CrackRow>()
 }
 
 /// Every column of the final-fields tables (`fields/<variant>_<seed>.parquet`), as

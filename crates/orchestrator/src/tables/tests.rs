@@ -98,6 +98,9 @@ fn full_row(seed: i64) -> SpecimenRow {
     metrics.set("largest_crack_particles", Value::Count(Some(180)));
     metrics.set("largest_crack_extent_fraction", Value::Real(Some(0.93)));
     metrics.set("largest_crack_mean_x_m", Value::Real(Some(-1.5e-3)));
+    metrics.set("crack_branches", Value::Count(Some(3 + seed % 2)));
+    metrics.set("crack_mouths", Value::Count(Some(2)));
+    metrics.set("max_crack_opening_m", Value::Real(Some(1.5e-4 + 1e-6 * s)));
     metrics.set(metrics::TEST_METRIC.column, Value::Count(Some(seed * seed)));
     SpecimenRow {
         seed,
@@ -167,6 +170,7 @@ fn series(seeds: &[i64], samples: usize) -> Vec<TimeSeriesRow> {
                 crack_count: (k / 10) as i64,
                 through_crack: k > samples / 2,
                 max_damage: (k as f64 / samples as f64).min(1.0),
+                max_crack_opening_m: (k % 3 == 0).then_some(1e-5 * k as f64),
             });
         }
     }
@@ -347,9 +351,12 @@ fn schema_follows_the_struct_fields_in_order() {
         expected_fields(&full, &empty)
     );
     let ts = serde_json::to_string(&one_timeseries_row()).unwrap();
+    let mut no_crack = one_timeseries_row();
+    no_crack.max_crack_opening_m = None;
+    let no_crack = serde_json::to_string(&no_crack).unwrap();
     assert_eq!(
         schema_triples(&timeseries_schema()),
-        expected_fields(&ts, &ts)
+        expected_fields(&ts, &no_crack)
     );
     // The brief's named columns, spelled out.
     let s = specimens_schema();
@@ -378,6 +385,7 @@ fn every_column_has_a_doc_entry_and_every_entry_a_column() {
     for (table, schema) in [
         ("specimens", specimens_schema()),
         ("timeseries", timeseries_schema()),
+        ("cracks", cracks_schema()),
     ] {
         for f in schema.fields() {
             let label = match (f.data_type(), f.is_nullable()) {

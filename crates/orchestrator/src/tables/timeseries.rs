@@ -26,6 +26,7 @@ pub struct TimeSeriesRow {
     pub crack_count: i64,
     pub through_crack: bool,
     pub max_damage: f64,
+    pub max_crack_opening_m: Option<f64>,
 }
 
 impl TimeSeriesRow {
@@ -43,6 +44,7 @@ impl TimeSeriesRow {
             self.max_damage,
         ]
         .iter()
+        .chain(self.max_crack_opening_m.as_ref())
         .all(|v| v.is_finite())
     }
 
@@ -63,6 +65,7 @@ impl TimeSeriesRow {
             crack_count: s.crack_count as i64,
             through_crack: s.through_crack,
             max_damage: s.max_damage,
+            max_crack_opening_m: s.max_crack_opening_m,
         }
     }
 }
@@ -95,4 +98,6 @@ table_row!(TimeSeriesRow, "timeseries", check = check, {
         min_crack_particles).",
     through_crack: bool = "A through crack exists (extent >= through_fraction of the height).",
     max_damage: f64 = "Largest scalar damage of any particle, in [0, 1].",
+    max_crack_opening_m: Option<f64> = "Opening of the widest crack path (docs/metrics.md \
+        §5.7), m; null when there is no crack path.",
 });

@@ -245,6 +245,7 @@ fn markdown(
     s: &EnsembleSummary,
     paper: &[Figure],
     stats: &[Figure],
+    sensitivity: Option<&str>,
 ) -> String {
     let mut o = String::new();
     let c = &s.counts;
@@ -418,6 +419,20 @@ fn markdown(
         figure_markdown(f, &mut o);
     }
 
+    if let Some(table) = sensitivity {
+        o.push_str("## Threshold sensitivity of the crack metrics\n\n");
+        o.push_str(
+            "The crack count, crack branches and crack mouths (docs/metrics.md §1.4, §5) \
+             recomputed from the saved fields of every specimen that ended ok, for other choices \
+             of the brittle-damage threshold of a cracked particle and of the shortest crack \
+             (a fraction of the height); the other thresholds as in the run. Each cell: the \
+             heterogeneous mean with its 95 % t interval / the homogeneous specimen. A \
+             conclusion that holds in every row does not depend on the choice.\n\n",
+        );
+        o.push_str(table);
+        o.push('\n');
+    }
+
     o.push_str("## Convergence with the number of specimens\n\n");
     for f in rest.iter().filter(|f| f.file.starts_with("convergence_")) {
         figure_markdown(f, &mut o);
@@ -504,7 +519,11 @@ pub fn write_report(
     paper.extend(figures::homogeneous_figures(folder, out));
     paper.push(figures::heterogeneous_figure(folder, out));
     let stats = statistical_figures(folder, s, out)?;
-    let text = markdown(folder, s, &paper, &stats);
+    let sensitivity = crate::analysis::sensitivity::sensitivity(folder)?.map(|cells| {
+        let run = serde_json::from_str(&folder.meta.thresholds).unwrap_or_default();
+        crate::analysis::sensitivity::markdown(&cells, &run)
+    });
+    let text = markdown(folder, s, &paper, &stats, sensitivity.as_deref());
     crate::fsio::write_bytes(&out.join("report.md"), text.as_bytes())?;
     let json = serde_json::to_string_pretty(s).expect("a summary serialises");
     crate::fsio::write_bytes(&out.join("summary.json"), (json + "\n").as_bytes())?;
