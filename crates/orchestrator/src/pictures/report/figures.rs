@@ -314,3 +314,68 @@ pub fn heterogeneous_figure(folder: &EnsembleFolder, out: &Path) -> Figure {
     });
     Figure::new(f7.0, f7.1, result)
 }
+
+/// How many heterogeneous specimens get a crack-graph picture (the first by seed).
+const CRACK_GRAPHS: usize = 3;
+
+/// The crack graph (docs/metrics.md §5) over the damage face map, for the homogeneous
+/// specimen and the first [`CRACK_GRAPHS`] heterogeneous ones: the picture a reader checks
+/// the branch and mouth counts against. Recomputed from the saved fields with the run's
+/// thresholds (so it shows exactly what the tables count).
+pub fn crack_graph_figures(folder: &EnsembleFolder, out: &Path) -> Vec<Figure> {
+    let thresholds: sphmc_solver::metrics::Thresholds =
+        serde_json::from_str(&folder.meta.thresholds).unwrap_or_default();
+    let mut chosen: Vec<&SpecimenRow> = folder.baseline().into_iter().collect();
+    chosen.extend(folder.specimens.iter().take(CRACK_GRAPHS));
+    chosen
+        .into_iter()
+        .map(|r| {
+            let (file, title, label) = match r.variant {
+                Variant::Homogeneous => (
+                    "crack_graph_homogeneous.png".to_string(),
+                    "Crack graph — the homogeneous specimen".to_string(),
+                    "Homogeneous specimen".to_string(),
+                ),
+                Variant::Heterogeneous => (
+                    format!("crack_graph_seed_{}.png", r.seed),
+                    format!("Crack graph — seed {}", r.seed),
+                    format!("Seed {}", r.seed),
+                ),
+            };
+            let outcome = fields(folder, r.variant, r.seed).and_then(|rows| {
+                let dx = spacing(folder, &rows)
+                    .ok_or_else(|| "cannot tell the particle spacing".to_string())?;
+                let p = particles(folder, &rows, dx);
+                let x0 = p.in_creation_order(&p.x0);
+                let x = p.in_creation_order(&p.x);
+                let b = p.in_creation_order(&p.d_brittle);
+                let d = p.in_creation_order(&p.d_ductile);
+                let conn = sphmc_solver::metrics::Connectivity::new(&x0, dx);
+                let topology = sphmc_solver::metrics::topology_of(&conn, &x, &b, &d, &thresholds);
+                crate::pictures::crack_overlay::write_crack_overlay(
+                    &out.join(&file),
+                    &p,
+                    &topology,
+                    dx,
+                    &label,
+                )?;
+                Ok(format!(
+                    "The crack paths of {} at the end time over its damage (reference \
+                     configuration): {} branches (coloured lines, longest first), {} mouths \
+                     (triangles) where cracks reach the free surface outside the contact, \
+                     junctions as discs; largest opening {}.",
+                    label.to_lowercase(),
+                    topology.crack_branches,
+                    topology.crack_mouths,
+                    topology
+                        .max_crack_opening_m
+                        .map_or("— (no path)".to_string(), |o| format!(
+                            "{:.3} mm",
+                            o * 1e3
+                        ))
+                ))
+            });
+            Figure::new(&file, &title, outcome)
+        })
+        .collect()
+}

@@ -244,6 +244,7 @@ fn markdown(
     folder: &EnsembleFolder,
     s: &EnsembleSummary,
     paper: &[Figure],
+    graphs: &[Figure],
     stats: &[Figure],
     sensitivity: Option<&str>,
 ) -> String {
@@ -419,6 +420,18 @@ fn markdown(
         figure_markdown(f, &mut o);
     }
 
+    if !graphs.is_empty() {
+        o.push_str("## Crack graphs\n\n");
+        o.push_str(
+            "What the crack metrics count, drawn: the skeleton of each specimen's cracked \
+             particles on the disc's face, as paths between junctions and ends \
+             (docs/metrics.md §5).\n\n",
+        );
+        for f in graphs {
+            figure_markdown(f, &mut o);
+        }
+    }
+
     if let Some(table) = sensitivity {
         o.push_str("## Threshold sensitivity of the crack metrics\n\n");
         o.push_str(
@@ -518,16 +531,18 @@ pub fn write_report(
     let mut paper = figures::mass_figures(folder, out);
     paper.extend(figures::homogeneous_figures(folder, out));
     paper.push(figures::heterogeneous_figure(folder, out));
+    let graphs = figures::crack_graph_figures(folder, out);
     let stats = statistical_figures(folder, s, out)?;
     let sensitivity = crate::analysis::sensitivity::sensitivity(folder)?.map(|cells| {
         let run = serde_json::from_str(&folder.meta.thresholds).unwrap_or_default();
         crate::analysis::sensitivity::markdown(&cells, &run)
     });
-    let text = markdown(folder, s, &paper, &stats, sensitivity.as_deref());
+    let text = markdown(folder, s, &paper, &graphs, &stats, sensitivity.as_deref());
     crate::fsio::write_bytes(&out.join("report.md"), text.as_bytes())?;
     let json = serde_json::to_string_pretty(s).expect("a summary serialises");
     crate::fsio::write_bytes(&out.join("summary.json"), (json + "\n").as_bytes())?;
     let mut figures = paper;
+    figures.extend(graphs);
     figures.extend(stats);
     Ok(ReportOutcome {
         figures,
