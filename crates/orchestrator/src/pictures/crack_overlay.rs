@@ -27,7 +27,6 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use sphmc_solver::crack_topology::CrackTopology;
 use sphmc_solver::particles::Particles;
-use sphmc_solver::tensor::Vec3;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -110,16 +109,6 @@ fn overlay_title(title: &str, t: &CrackTopology) -> String {
     )
 }
 
-/// d = max(d_brittle, d_ductile) (`docs/metrics.md` §1.1); NaN if either is NaN, so that a
-/// broken state is drawn grey rather than intact, as in the damage pictures.
-fn damage(d_brittle: f64, d_ductile: f64) -> f64 {
-    if d_brittle.is_nan() || d_ductile.is_nan() {
-        f64::NAN
-    } else {
-        d_brittle.max(d_ductile)
-    }
-}
-
 /// The face's squares of `p` in the reference configuration: (centre x, centre z in m, the
 /// maximum damage of the column, NaN when all of it is NaN), after checking the columns.
 fn face_squares(path: &Path, p: &Particles, dx: f64) -> Result<Vec<(f64, f64, f64)>, String> {
@@ -129,50 +118,13 @@ fn face_squares(path: &Path, p: &Particles, dx: f64) -> Result<Vec<(f64, f64, f6
             path.display()
         ));
     }
-    let n = p.len();
-    if n == 0 {
-        return Err(format!(
-            "{}: the specimen has no particles to draw",
-            path.display()
-        ));
-    }
-    for (name, len) in [
-        ("x0", p.x0.len()),
-        ("d_brittle", p.d_brittle.len()),
-        ("d_ductile", p.d_ductile.len()),
-        ("id", p.id.len()),
-    ] {
-        if len != n {
-            return Err(format!(
-                "{}: particles.{name} has {len} entries for {n} particles",
-                path.display()
-            ));
-        }
-    }
-    let mut seen = vec![false; n];
-    for (k, &id) in p.id.iter().enumerate() {
-        if (id as usize) >= n || seen[id as usize] {
-            return Err(format!(
-                "{}: particles.id[{k}] = {id} is out of range or repeated",
-                path.display()
-            ));
-        }
-        seen[id as usize] = true;
-    }
-    let positions: Vec<Vec3> = p.in_creation_order(&p.x0);
+    let (positions, d) = crate::pictures::damage::face_data(path, "the specimen", p, false)?;
     if let Some(j) = positions.iter().position(|x| !x.is_finite()) {
         return Err(format!(
             "{}: particle {j} has a non-finite reference position",
             path.display()
         ));
     }
-    let d: Vec<f64> = p
-        .d_brittle
-        .iter()
-        .zip(&p.d_ductile)
-        .map(|(&b, &c)| damage(b, c))
-        .collect();
-    let d = p.in_creation_order(&d);
     let origin = positions[0];
     let mut cells: BTreeMap<(i64, i64), f64> = BTreeMap::new();
     for (x, &v) in positions.iter().zip(&d) {

@@ -66,7 +66,7 @@ fn damage(d_brittle: f64, d_ductile: f64) -> f64 {
 
 /// Positions (reference or current) and damage of `p`, in creation order, after checking the
 /// columns that a picture needs; `what` names the specimen in errors.
-fn face_data(
+pub(crate) fn face_data(
     path: &Path,
     what: &str,
     p: &Particles,
