@@ -315,8 +315,9 @@ pub fn heterogeneous_figure(folder: &EnsembleFolder, out: &Path) -> Figure {
     Figure::new(f7.0, f7.1, result)
 }
 
-/// How many heterogeneous specimens get a crack-graph picture (the first by seed).
-const CRACK_GRAPHS: usize = 3;
+/// How many heterogeneous specimens get a crack-graph picture: those of Fig. 7 (the lowest
+/// seeds), so that each panel of the grid can be checked against its count.
+const CRACK_GRAPHS: usize = FIG7_PANELS;
 
 /// The crack graph (docs/metrics.md §5) over the damage face map, for the homogeneous
 /// specimen and the first [`CRACK_GRAPHS`] heterogeneous ones: the picture a reader checks

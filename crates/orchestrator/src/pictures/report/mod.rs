@@ -425,7 +425,8 @@ fn markdown(
         o.push_str(
             "What the crack metrics count, drawn: the skeleton of each specimen's cracked \
              particles on the disc's face, as paths between junctions and ends \
-             (docs/metrics.md §5).\n\n",
+             (docs/metrics.md §5), for the homogeneous specimen (Fig. 6) and the specimens of \
+             Fig. 7.\n\n",
         );
         for f in graphs {
             figure_markdown(f, &mut o);
