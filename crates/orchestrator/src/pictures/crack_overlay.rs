@@ -31,7 +31,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::pictures::canvas::{draw_err, ensure_font};
-use crate::pictures::face_map::{ColourMap, colour_at, draw_colour_bar};
+use crate::pictures::face_map::{ColourMap, colour_at, draw_colour_bar, face_chart};
 
 /// The colours of the crack paths, by path id (then repeating): yellow, cyan, green, magenta,
 /// white, orange, violet, pink — none close to the damage map's blue, grey or red.
@@ -229,33 +229,7 @@ fn draw_overlay(
     let (w, h) = root.dim_in_pixel();
     let (face_area, strip) = root.split_horizontally(w.saturating_sub(STRIP_W));
 
-    // The face map's layout: equal mm per pixel on both axes, the longer direction shrunk.
-    let (label_x, label_y, margin) = (60u32, 80u32, 20u32);
-    let avail_w = (w - STRIP_W).saturating_sub(label_y + 2 * margin) as f64;
-    let avail_h = h.saturating_sub(label_x + 2 * margin) as f64;
-    let scale = (avail_w / (x1 - x0)).min(avail_h / (z1 - z0));
-    let extra_w = (avail_w - scale * (x1 - x0)).max(0.0) as u32;
-    let extra_h = (avail_h - scale * (z1 - z0)).max(0.0) as u32;
-    let mut chart = ChartBuilder::on(&face_area)
-        .margin_top(margin + extra_h / 2)
-        .margin_bottom(margin + extra_h - extra_h / 2)
-        .margin_left(margin + extra_w / 2)
-        .margin_right(margin + extra_w - extra_w / 2)
-        .x_label_area_size(label_x)
-        .y_label_area_size(label_y)
-        .build_cartesian_2d(x0..x1, z0..z1)
-        .map_err(draw_err(path))?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc("x [mm]")
-        .y_desc("z [mm]")
-        .x_label_formatter(&|v| format!("{v:.0}"))
-        .y_label_formatter(&|v| format!("{v:.0}"))
-        .label_style(("sans-serif", 17))
-        .axis_desc_style(("sans-serif", 19))
-        .draw()
-        .map_err(draw_err(path))?;
+    let mut chart = face_chart(&face_area, (x0, x1), (z0, z1), path)?;
     let mm = 1e3;
     let grey = RGBColor(200, 200, 200);
     let half = 0.5 * dx;

@@ -12,6 +12,7 @@
 //! (particles are then binned to the nearest cell; open cracks show as empty cells).
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::pictures::canvas::{draw_err, ensure_font};
@@ -202,6 +203,46 @@ fn colour_range(range: Option<(f64, f64)>, data: impl Iterator<Item = f64>) -> (
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
 
+/// The axes of a face picture on `area`: x and z in mm over `[x0, x1] × [z0, z1]`, with equal
+/// mm per pixel on both axes (the longer direction's plotting size shrunk) and the house
+/// labels. The chart every face map and crack overlay draws on.
+pub(crate) fn face_chart<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, Shift>,
+    (x0, x1): (f64, f64),
+    (z0, z1): (f64, f64),
+    path: &Path,
+) -> Result<ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>, String>
+{
+    let (w, h) = area.dim_in_pixel();
+    let (label_x, label_y, margin) = (60u32, 80u32, 20u32);
+    let avail_w = w.saturating_sub(label_y + 2 * margin) as f64;
+    let avail_h = h.saturating_sub(label_x + 2 * margin) as f64;
+    let scale = (avail_w / (x1 - x0)).min(avail_h / (z1 - z0));
+    let extra_w = (avail_w - scale * (x1 - x0)).max(0.0) as u32;
+    let extra_h = (avail_h - scale * (z1 - z0)).max(0.0) as u32;
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(margin + extra_h / 2)
+        .margin_bottom(margin + extra_h - extra_h / 2)
+        .margin_left(margin + extra_w / 2)
+        .margin_right(margin + extra_w - extra_w / 2)
+        .x_label_area_size(label_x)
+        .y_label_area_size(label_y)
+        .build_cartesian_2d(x0..x1, z0..z1)
+        .map_err(draw_err(path))?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x [mm]")
+        .y_desc("z [mm]")
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .label_style(("sans-serif", 17))
+        .axis_desc_style(("sans-serif", 19))
+        .draw()
+        .map_err(draw_err(path))?;
+    Ok(chart)
+}
+
 /// Draws a vertical colour bar for [lo, hi] in `map` with a labelled axis on its right.
 pub(crate) fn draw_colour_bar(
     area: &Area<'_>,
@@ -345,33 +386,7 @@ pub(crate) fn draw_face_map(
     let (w, h) = root.dim_in_pixel();
     let (face_area, bar_area) = root.split_horizontally(w.saturating_sub(bar_width));
 
-    // Equal mm per pixel on both axes: shrink the longer direction's plotting size.
-    let (label_x, label_y, margin) = (60u32, 80u32, 20u32);
-    let avail_w = (w - bar_width).saturating_sub(label_y + 2 * margin) as f64;
-    let avail_h = h.saturating_sub(label_x + 2 * margin) as f64;
-    let scale = (avail_w / (x1 - x0)).min(avail_h / (z1 - z0));
-    let extra_w = (avail_w - scale * (x1 - x0)).max(0.0) as u32;
-    let extra_h = (avail_h - scale * (z1 - z0)).max(0.0) as u32;
-    let mut chart = ChartBuilder::on(&face_area)
-        .margin_top(margin + extra_h / 2)
-        .margin_bottom(margin + extra_h - extra_h / 2)
-        .margin_left(margin + extra_w / 2)
-        .margin_right(margin + extra_w - extra_w / 2)
-        .x_label_area_size(label_x)
-        .y_label_area_size(label_y)
-        .build_cartesian_2d(x0..x1, z0..z1)
-        .map_err(draw_err(path))?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc("x [mm]")
-        .y_desc("z [mm]")
-        .x_label_formatter(&|v| format!("{v:.0}"))
-        .y_label_formatter(&|v| format!("{v:.0}"))
-        .label_style(("sans-serif", 17))
-        .axis_desc_style(("sans-serif", 19))
-        .draw()
-        .map_err(draw_err(path))?;
+    let mut chart = face_chart(&face_area, (x0, x1), (z0, z1), path)?;
     let grey = RGBColor(200, 200, 200);
     chart
         .draw_series(shown.iter().map(|&(k, v)| {
