@@ -12,6 +12,7 @@
 //! sum, which is how the paper's mass heterogeneity enters the response.
 
 use crate::kernel;
+use crate::lanes;
 use crate::tensor::{Mat3, Sym3, Vec3};
 
 /// Velocity-gradient contribution of neighbour j, to be summed and divided by −ρᵢ:
@@ -63,8 +64,10 @@ pub fn monaghan_viscosity(
     alpha: f64,
     beta: f64,
 ) -> f64 {
-    let inv_den = 1.0 / (r2 + 0.01 * h_bar * h_bar);
-    monaghan_viscosity_recip(vr, h_bar, inv_den, c_bar, 1.0 / rho_bar, alpha, beta)
+    // Both reciprocals in one packed division (bit for bit the two scalar ones, see
+    // crate::lanes): the divider is what the momentum loop waits for.
+    let [inv_den, inv_rho_bar] = lanes::div2([1.0, 1.0], [r2 + 0.01 * h_bar * h_bar, rho_bar]);
+    monaghan_viscosity_recip(vr, h_bar, inv_den, c_bar, inv_rho_bar, alpha, beta)
 }
 
 /// [`monaghan_viscosity`] from the reciprocals `1/(r² + 0.01 h̄²)` and `1/ρ̄`, so that the

@@ -59,6 +59,18 @@ pub fn f_over_r_inv(r: f64, inv_h: f64) -> f64 {
     f_over_r_recip(q, inv_h, 1.0 / q.max(1.0))
 }
 
+/// [`f_over_r_inv`] for two pairs at once, its division packed ([`crate::lanes`]): bit for
+/// bit the two scalar calls.
+#[inline(always)]
+pub fn f_over_r_inv2(r: [f64; 2], inv_h: [f64; 2]) -> [f64; 2] {
+    let q = [r[0] * inv_h[0], r[1] * inv_h[1]];
+    let inv_q = crate::lanes::div2([1.0; 2], [q[0].max(1.0), q[1].max(1.0)]);
+    [
+        f_over_r_recip(q[0], inv_h[0], inv_q[0]),
+        f_over_r_recip(q[1], inv_h[1], inv_q[1]),
+    ]
+}
+
 /// [`f_over_r`] from `q = r/h`, `1/h` and `1/q` (the latter only used for q ≥ 1), so that a
 /// pair loop can get every reciprocal it needs from a single division.
 #[inline(always)]

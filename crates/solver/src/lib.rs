@@ -18,6 +18,7 @@ pub mod guard;
 pub mod heterogeneity;
 pub mod integrator;
 pub mod kernel;
+pub mod lanes;
 pub mod loops;
 pub mod material;
 pub mod metrics;

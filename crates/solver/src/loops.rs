@@ -9,6 +9,7 @@
 
 use crate::equations;
 use crate::kernel;
+use crate::lanes;
 use crate::neighbours::NeighbourList;
 use crate::tensor::{Mat3, Sym3, Vec3};
 use rayon::prelude::*;
@@ -178,6 +179,11 @@ fn block_rows(
 /// `Σⱼ mⱼ vᵢⱼ ⊗ ∇ᵢWᵢⱼ` and, with `MOMENTS`, `Σⱼ mⱼ rᵢⱼ ⊗ ∇ᵢWᵢⱼ`, over i's neighbours; the
 /// neighbours in support and their kernel factors go to the front of `j_out`, `f_out` (i's
 /// slots), and their number is returned.
+///
+/// The neighbours are taken two at a time so that their square roots and divisions run as
+/// packed pairs ([`crate::lanes`], bit for bit the scalar ones); each of the two is then summed
+/// in the list's order if it lies in the support, so the sums are those of a loop over the
+/// neighbours one by one.
 #[inline(always)]
 fn gradient_sums<const MOMENTS: bool>(
     kin: &[KinRecord],
@@ -190,16 +196,7 @@ fn gradient_sums<const MOMENTS: bool>(
     let mut g = Mat3::ZERO;
     let mut mom = Mat3::ZERO;
     let mut c = 0;
-    for &j in nl.of(i) {
-        let kj = &kin[j as usize];
-        let d = ki.x - kj.x;
-        let r2 = d.norm2();
-        let hs = ki.h + kj.h;
-        // Coincident particles (r = 0) contribute nothing: ∇W ∝ r.
-        if r2 >= hs * hs || r2 == 0.0 {
-            continue;
-        }
-        let f = kernel::f_over_r_inv(r2.sqrt(), 2.0 / hs);
+    let mut add = |j: u32, kj: &KinRecord, d: Vec3, f: f64| {
         j_out[c] = j;
         f_out[c] = f;
         c += 1;
@@ -207,6 +204,36 @@ fn gradient_sums<const MOMENTS: bool>(
         equations::velocity_gradient_pair(&mut g, kj.m, ki.v - kj.v, grad);
         if MOMENTS {
             equations::moment_matrix_pair(&mut mom, kj.m, d, grad);
+        }
+    };
+    // Coincident particles (r = 0) contribute nothing: ∇W ∝ r.
+    let inside = |r2: f64, hs: f64| !(r2 >= hs * hs || r2 == 0.0);
+    let list = nl.of(i);
+    let mut two = list.chunks_exact(2);
+    for js in &mut two {
+        let (ka, kb) = (&kin[js[0] as usize], &kin[js[1] as usize]);
+        let (da, db) = (ki.x - ka.x, ki.x - kb.x);
+        let (r2a, r2b) = (da.norm2(), db.norm2());
+        let (hsa, hsb) = (ki.h + ka.h, ki.h + kb.h);
+        let (in_a, in_b) = (inside(r2a, hsa), inside(r2b, hsb));
+        if !(in_a || in_b) {
+            continue;
+        }
+        let f = kernel::f_over_r_inv2(lanes::sqrt2([r2a, r2b]), lanes::div2([2.0; 2], [hsa, hsb]));
+        if in_a {
+            add(js[0], ka, da, f[0]);
+        }
+        if in_b {
+            add(js[1], kb, db, f[1]);
+        }
+    }
+    for &j in two.remainder() {
+        let kj = &kin[j as usize];
+        let d = ki.x - kj.x;
+        let r2 = d.norm2();
+        let hs = ki.h + kj.h;
+        if inside(r2, hs) {
+            add(j, kj, d, kernel::f_over_r_inv(r2.sqrt(), 2.0 / hs));
         }
     }
     (g, mom, c as u32)
