@@ -26,7 +26,7 @@ pub struct BenchArgs {
     #[arg(long)]
     pub kernel_correction: bool,
     /// Particle spacing of the disc, m (the paper's 2.5 mm gives 10,112 particles; 1.25 mm,
-    /// 80 across, about 81,000).
+    /// 80 across, 80,384 particles).
     #[arg(long, default_value_t = PAPER_DX)]
     pub dx: f64,
     /// Print one JSON object instead of text.
