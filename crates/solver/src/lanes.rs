@@ -11,9 +11,9 @@
 //! On x86-64 the packed instructions are called through `std::arch` (SSE2, part of the
 //! x86-64 baseline); other targets take the scalar operations.
 
-// SAFETY (the only `unsafe` of this module, the three intrinsic calls below): these SSE2
+// SAFETY (the only `unsafe` code of this module, the two blocks below): these SSE2
 // intrinsics take and return values, touch no memory and have no precondition other than the
-// CPU supporting SSE2. The block is compiled only where `target_feature = "sse2"` holds at
+// CPU supporting SSE2. The module is compiled only where `target_feature = "sse2"` holds at
 // compile time, which it does for every x86-64 target (SSE2 is in the x86-64 baseline), so
 // the instructions exist wherever the binary runs. Rust still calls them `unsafe` because
 // their `#[target_feature]` attribute is not matched by one on the caller.
