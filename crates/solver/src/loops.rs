@@ -183,7 +183,7 @@ fn block_rows(
 /// The neighbours are taken two at a time so that their square roots and divisions run as
 /// packed pairs ([`crate::lanes`], bit for bit the scalar ones); each of the two is then summed
 /// in the list's order if it lies in the support, so the sums are those of a loop over the
-/// neighbours one by one.
+/// neighbours one by one (`neighbours_two_at_a_time_sum_as_one_by_one`).
 #[inline(always)]
 fn gradient_sums<const MOMENTS: bool>(
     kin: &[KinRecord],
@@ -339,4 +339,98 @@ fn forces_impl<const ART: bool, const CORR: bool>(
         }
         *o = ForceOut { acc, q_dot, w_dot };
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::CellGrid;
+
+    /// The loop over neighbours one by one that [`gradient_sums`] replaces.
+    fn one_by_one(
+        kin: &[KinRecord],
+        nl: &NeighbourList,
+        i: usize,
+    ) -> (Mat3, Mat3, Vec<(u32, f64)>) {
+        let ki = kin[i];
+        let (mut g, mut mom, mut pairs) = (Mat3::ZERO, Mat3::ZERO, Vec::new());
+        for &j in nl.of(i) {
+            let kj = &kin[j as usize];
+            let d = ki.x - kj.x;
+            let r2 = d.norm2();
+            let hs = ki.h + kj.h;
+            if r2 >= hs * hs || r2 == 0.0 {
+                continue;
+            }
+            let f = kernel::f_over_r_inv(r2.sqrt(), 2.0 / hs);
+            pairs.push((j, f));
+            let grad = d * f;
+            equations::velocity_gradient_pair(&mut g, kj.m, ki.v - kj.v, grad);
+            equations::moment_matrix_pair(&mut mom, kj.m, d, grad);
+        }
+        (g, mom, pairs)
+    }
+
+    #[test]
+    fn neighbours_two_at_a_time_sum_as_one_by_one() {
+        // A jittered lattice with variable h and mass, random velocities, and one coincident
+        // pair (r = 0, skipped); a skin wide enough that many listed neighbours lie outside
+        // the support, so every combination of the two-at-a-time test occurs.
+        let mut s: u64 = 7;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut kin = Vec::new();
+        for a in 0..7 {
+            for b in 0..6 {
+                for c in 0..5 {
+                    let x =
+                        Vec3::new(a as f64 + 0.4 * rnd(), b as f64 + 0.4 * rnd(), c as f64) * 0.01;
+                    let v = Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5);
+                    kin.push(KinRecord {
+                        x,
+                        h: 0.012 * (0.8 + 0.4 * rnd()),
+                        v,
+                        m: 1.0 + rnd(),
+                    });
+                }
+            }
+        }
+        kin[1].x = kin[0].x;
+        let x: Vec<Vec3> = kin.iter().map(|k| k.x).collect();
+        let h: Vec<f64> = kin.iter().map(|k| k.h).collect();
+        let skin = 0.008;
+        let hmax = h.iter().cloned().fold(0.0, f64::max);
+        let nl = CellGrid::new(&x, 2.0 * hmax + skin).neighbour_list(&x, &h, skin);
+        let lens: Vec<usize> = (0..kin.len()).map(|i| nl.of(i).len()).collect();
+        assert!(lens.iter().any(|l| l % 2 == 0) && lens.iter().any(|l| l % 2 == 1));
+        for i in 0..kin.len() {
+            let (g0, mom0, pairs0) = one_by_one(&kin, &nl, i);
+            let n = nl.of(i).len();
+            let (mut j_out, mut f_out) = (vec![0u32; n], vec![0.0; n]);
+            let (g, mom, c) = gradient_sums::<true>(&kin, &nl, i, &mut j_out, &mut f_out);
+            assert!(
+                pairs0.len() < n,
+                "particle {i}: every listed neighbour in support"
+            );
+            assert_eq!(c as usize, pairs0.len(), "particle {i}");
+            for (k, &(j, f)) in pairs0.iter().enumerate() {
+                assert_eq!(
+                    (j_out[k], f_out[k].to_bits()),
+                    (j, f.to_bits()),
+                    "particle {i}"
+                );
+            }
+            for (a, b) in [(g, g0), (mom, mom0)] {
+                for r in 0..3 {
+                    for q in 0..3 {
+                        assert_eq!(a.m[r][q].to_bits(), b.m[r][q].to_bits(), "particle {i}");
+                    }
+                }
+            }
+        }
+    }
 }
