@@ -1,8 +1,15 @@
 //! The neighbour loops: the one place where SPH sums meet rayon.
 //!
 //! Every loop is gather-style: particle i reads its neighbours and writes only its own output
-//! slot, and sums over a neighbour list in the list's fixed order. The result therefore does
-//! not depend on the number of threads or on how rayon splits the work — bit for bit.
+//! slot, and sums over a neighbour list in a fixed order. The result therefore does not depend
+//! on the number of threads or on how rayon splits the work — bit for bit.
+//!
+//! The fixed order of every pair sum is four interleaved partial sums ([`Partials`]): the
+//! entry at position k of the list goes to partial k mod 4, each partial is added in list
+//! order, and the sum is `(p₀ + p₁) + (p₂ + p₃)`. This is the order in which four SIMD lanes
+//! add without shuffling (`loops_avx.rs`), and the scalar loops here follow it exactly, so that
+//! every CPU gives the same bits. It is as accurate as the one-by-one order (its error bound is
+//! smaller, four chains a quarter as long).
 //!
 //! For speed the loops read per-particle *records* packed once per step (`KinRecord`,
 //! `StressRecord`, records.rs): one or two cache lines per neighbour instead of one per
@@ -16,6 +23,29 @@ use crate::tensor::{Mat3, Vec3};
 use rayon::prelude::*;
 
 pub use crate::records::{KinRecord, StressRecord};
+
+/// The four interleaved partial sums of one pair sum (see the module header): `add(k, t)`
+/// adds the term of list position k to partial k mod 4, [`Partials::total`] is
+/// `(p₀ + p₁) + (p₂ + p₃)`.
+#[derive(Clone, Copy, Debug)]
+struct Partials<T>([T; 4]);
+
+impl<T: Copy + std::ops::Add<Output = T>> Partials<T> {
+    #[inline(always)]
+    fn new(zero: T) -> Self {
+        Partials([zero; 4])
+    }
+    /// The partial that list position k adds to.
+    #[inline(always)]
+    fn at(&mut self, k: usize) -> &mut T {
+        &mut self.0[k & 3]
+    }
+    #[inline(always)]
+    fn total(self) -> T {
+        let [a, b, c, d] = self.0;
+        (a + b) + (c + d)
+    }
+}
 
 /// Parameters of the momentum loop.
 #[derive(Clone, Copy, Debug)]
@@ -187,11 +217,12 @@ fn block_rows(
 /// slots), and their number is returned.
 ///
 /// The neighbours are taken two at a time so that their square roots and divisions run as
-/// packed pairs ([`crate::lanes`], bit for bit the scalar ones); each of the two is then summed
-/// in the list's order if it lies in the support, so the sums are those of a loop over the
-/// neighbours one by one (`neighbours_two_at_a_time_sum_as_one_by_one`). With the AVX form
-/// of [`Lanes`] (and without the moment matrix) the list is first taken four at a time by
-/// [`crate::loops_avx::gradient_chunks`], which gives the same bits, and the rest here.
+/// packed pairs ([`crate::lanes`], bit for bit the scalar ones); each of the two is then added
+/// to the partial of its list position if it lies in the support, so the sums are those of a
+/// loop over the neighbours one by one into the four partials
+/// (`neighbours_two_at_a_time_sum_as_one_by_one`). With the AVX form of [`Lanes`] (and
+/// without the moment matrix) the list is first taken four at a time by
+/// [`crate::loops_avx::gradient_chunks`], which gives the same partials, and the rest here.
 #[inline(always)]
 fn gradient_sums<const MOMENTS: bool>(
     kin: &[KinRecord],
@@ -204,34 +235,35 @@ fn gradient_sums<const MOMENTS: bool>(
     let ki = kin[i];
     #[cfg_attr(not(target_arch = "x86_64"), allow(unused_mut))]
     let mut list = nl.of(i);
-    let mut g = Mat3::ZERO;
-    let mut mom = Mat3::ZERO;
+    let mut g = Partials::new(Mat3::ZERO);
+    let mut mom = Partials::new(Mat3::ZERO);
     let mut c = 0;
     #[cfg(target_arch = "x86_64")]
     if !MOMENTS && lanes.0 == Form::Avx {
         // SAFETY: only `Lanes::detect` makes `Form::Avx`, after the run-time check that this
         // CPU has AVX2.
         #[allow(unsafe_code)]
-        let (g4, c4, done) =
-            unsafe { crate::loops_avx::gradient_chunks(kin, list, &ki, j_out, f_out) };
-        (g, c, list) = (g4, c4, &list[done..]);
+        let (c4, done) =
+            unsafe { crate::loops_avx::gradient_chunks(kin, list, &ki, j_out, f_out, &mut g.0) };
+        // `done` is a multiple of 4: the rest of the list keeps its positions' partials.
+        (c, list) = (c4, &list[done..]);
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = lanes;
-    let mut add = |j: u32, kj: &KinRecord, d: Vec3, f: f64| {
+    let mut add = |k: usize, j: u32, kj: &KinRecord, d: Vec3, f: f64| {
         j_out[c] = j;
         f_out[c] = f;
         c += 1;
         let grad = d * f;
-        equations::velocity_gradient_pair(&mut g, kj.m, ki.v - kj.v, grad);
+        equations::velocity_gradient_pair(g.at(k), kj.m, ki.v - kj.v, grad);
         if MOMENTS {
-            equations::moment_matrix_pair(&mut mom, kj.m, d, grad);
+            equations::moment_matrix_pair(mom.at(k), kj.m, d, grad);
         }
     };
     // Coincident particles (r = 0) contribute nothing: ∇W ∝ r.
     let inside = |r2: f64, hs: f64| !(r2 >= hs * hs || r2 == 0.0);
     let mut two = list.chunks_exact(2);
-    for js in &mut two {
+    for (t, js) in (&mut two).enumerate() {
         let (ka, kb) = (&kin[js[0] as usize], &kin[js[1] as usize]);
         let (da, db) = (ki.x - ka.x, ki.x - kb.x);
         let (r2a, r2b) = (da.norm2(), db.norm2());
@@ -242,22 +274,23 @@ fn gradient_sums<const MOMENTS: bool>(
         }
         let f = kernel::f_over_r_inv2(lanes::sqrt2([r2a, r2b]), lanes::div2([2.0; 2], [hsa, hsb]));
         if in_a {
-            add(js[0], ka, da, f[0]);
+            add(2 * t, js[0], ka, da, f[0]);
         }
         if in_b {
-            add(js[1], kb, db, f[1]);
+            add(2 * t + 1, js[1], kb, db, f[1]);
         }
     }
+    let last = list.len() - two.remainder().len();
     for &j in two.remainder() {
         let kj = &kin[j as usize];
         let d = ki.x - kj.x;
         let r2 = d.norm2();
         let hs = ki.h + kj.h;
         if inside(r2, hs) {
-            add(j, kj, d, kernel::f_over_r_inv(r2.sqrt(), 2.0 / hs));
+            add(last, j, kj, d, kernel::f_over_r_inv(r2.sqrt(), 2.0 / hs));
         }
     }
-    (g, mom, c as u32)
+    (g.total(), mom.total(), c as u32)
 }
 
 /// Output of the momentum loop for one particle.
@@ -312,24 +345,26 @@ fn forces_impl<const ART: bool, const CORR: bool>(
     out.par_iter_mut().enumerate().for_each(|(i, o)| {
         let ki = kin[i];
         let si = st[i];
-        let mut acc = Vec3::ZERO;
-        let mut q_dot = 0.0;
-        let mut w_dot = 0.0;
+        // Partials by position in i's list of pairs in support (see the module header).
+        let mut acc = Partials::new(Vec3::ZERO);
+        let mut q_dot = Partials::new(0.0);
+        let mut w_dot = Partials::new(0.0);
         #[cfg_attr(not(target_arch = "x86_64"), allow(unused_mut))]
         let (mut js, mut fs) = pairs.of(nl, i);
         #[cfg(target_arch = "x86_64")]
         if !ART && !CORR && lanes.0 == Form::Avx {
-            // The pairs four at a time, the same bits (crate::loops_avx); the rest below.
+            // The pairs four at a time, the same partials (crate::loops_avx); the rest below,
+            // whose positions keep their partials (`done` is a multiple of 4).
             // SAFETY: as in `gradient_sums`, `Form::Avx` means the CPU was found to have AVX2.
             #[allow(unsafe_code)]
             let (a4, q4, done) = unsafe {
                 crate::loops_avx::force_chunks(kin, st, &ki, &si, js, fs, p.alpha, p.beta)
             };
-            (acc, q_dot, js, fs) = (a4, q4, &js[done..], &fs[done..]);
+            (acc, q_dot, js, fs) = (Partials(a4), Partials(q4), &js[done..], &fs[done..]);
         }
         #[cfg(not(target_arch = "x86_64"))]
         let _ = lanes;
-        for (&j, &f) in js.iter().zip(fs) {
+        for (k, (&j, &f)) in js.iter().zip(fs).enumerate() {
             let j = j as usize;
             let kj = &kin[j];
             let d = ki.x - kj.x;
@@ -359,9 +394,9 @@ fn forces_impl<const ART: bool, const CORR: bool>(
                     p.art_exponent,
                 );
                 art = equations::artificial_stress_pair(&si.r, &sj.r, weight, grad);
-                w_dot += equations::artificial_stress_power_pair(kj.m, art, v_ij);
+                *w_dot.at(k) += equations::artificial_stress_power_pair(kj.m, art, v_ij);
             }
-            acc += if CORR {
+            *acc.at(k) += if CORR {
                 equations::corrected_stress_pair(
                     kj.m,
                     &corrected[i],
@@ -373,9 +408,13 @@ fn forces_impl<const ART: bool, const CORR: bool>(
             } else {
                 equations::momentum_pair(kj.m, &pair, art, pi_ij, grad)
             };
-            q_dot += equations::viscous_heating_pair(kj.m, pi_ij, v_ij, grad);
+            *q_dot.at(k) += equations::viscous_heating_pair(kj.m, pi_ij, v_ij, grad);
         }
-        *o = ForceOut { acc, q_dot, w_dot };
+        *o = ForceOut {
+            acc: acc.total(),
+            q_dot: q_dot.total(),
+            w_dot: w_dot.total(),
+        };
     });
 }
 
@@ -385,15 +424,16 @@ mod tests {
     use crate::neighbours::CellGrid;
     use crate::tensor::Sym3;
 
-    /// The loop over neighbours one by one that [`gradient_sums`] replaces.
+    /// The loop over the neighbours one by one, each added to the partial of its list position,
+    /// that [`gradient_sums`] replaces.
     fn one_by_one(
         kin: &[KinRecord],
         nl: &NeighbourList,
         i: usize,
     ) -> (Mat3, Mat3, Vec<(u32, f64)>) {
         let ki = kin[i];
-        let (mut g, mut mom, mut pairs) = (Mat3::ZERO, Mat3::ZERO, Vec::new());
-        for &j in nl.of(i) {
+        let (mut g, mut mom, mut pairs) = ([Mat3::ZERO; 4], [Mat3::ZERO; 4], Vec::new());
+        for (k, &j) in nl.of(i).iter().enumerate() {
             let kj = &kin[j as usize];
             let d = ki.x - kj.x;
             let r2 = d.norm2();
@@ -404,10 +444,11 @@ mod tests {
             let f = kernel::f_over_r_inv(r2.sqrt(), 2.0 / hs);
             pairs.push((j, f));
             let grad = d * f;
-            equations::velocity_gradient_pair(&mut g, kj.m, ki.v - kj.v, grad);
-            equations::moment_matrix_pair(&mut mom, kj.m, d, grad);
+            equations::velocity_gradient_pair(&mut g[k % 4], kj.m, ki.v - kj.v, grad);
+            equations::moment_matrix_pair(&mut mom[k % 4], kj.m, d, grad);
         }
-        (g, mom, pairs)
+        let total = |p: [Mat3; 4]| (p[0] + p[1]) + (p[2] + p[3]);
+        (total(g), total(mom), pairs)
     }
 
     /// A jittered lattice with variable h and mass, random velocities, and one coincident

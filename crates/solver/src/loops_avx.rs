@@ -8,16 +8,17 @@
 //! of the two lanes of `lanes.rs`, and the rest of a pair's arithmetic takes a quarter of the
 //! instructions.
 //!
-//! Why the results do not change: every lane performs exactly the scalar operations of
-//! `loops.rs` in the same order (IEEE 754 rounds each lane of `vaddpd`, `vmulpd`, `vdivpd`,
-//! `vsqrtpd` as the scalar instruction; no fused multiply-add is used, as the scalar code uses
-//! none), `max`/`min` pick the operand Rust's `f64::max`/`min` pick when one is NaN, and the
-//! sums are still taken one pair after the other in the list's order: the four pair terms of
-//! a component are transposed so that one vector addition per pair adds that pair's term to
-//! four accumulators at once ([`add_in_order`]). A neighbour outside the support contributes
-//! `+0.0`, which leaves any accumulator unchanged except `−0.0`, and an accumulator that
+//! Why the results do not change with the form: every lane performs exactly the scalar
+//! operations of `loops.rs` in the same order (IEEE 754 rounds each lane of `vaddpd`, `vmulpd`,
+//! `vdivpd`, `vsqrtpd` as the scalar instruction; no fused multiply-add is used, as the scalar
+//! code uses none), and `max`/`min` pick the operand Rust's `f64::max`/`min` pick when one is
+//! NaN. The sums are the four interleaved partial sums that `loops.rs` defines for every form
+//! (the k-th entry of a list goes to partial k mod 4): lane l of an accumulator register *is*
+//! partial l, so one vector addition per component and group of four adds each pair's term to
+//! its own partial, in list order, with no shuffling. A neighbour outside the support
+//! contributes `+0.0`, which leaves any partial unchanged except `−0.0`, and a partial that
 //! starts at `+0.0` is never `−0.0` (under round-to-nearest `x + y = −0` only when both are
-//! `−0`). The tests in `loops.rs` compare both paths bit for bit.
+//! `−0`). The tests in `loops.rs` compare both forms bit for bit.
 //!
 //! The functions are compiled for AVX2 (`#[target_feature]`) and called only after
 //! [`available`] has found it at run time; elsewhere the scalar loops run and give the same
@@ -66,7 +67,8 @@ pub(crate) fn available() -> bool {
     std::arch::is_x86_feature_detected!("avx2")
 }
 
-/// The 4×4 transpose: lane k of output c is lane c of input k.
+/// The 4×4 transpose: lane k of output c is lane c of input k (four records' halves to one
+/// register per field).
 #[target_feature(enable = "avx2")]
 #[inline]
 fn transpose(a: __m256d, b: __m256d, c: __m256d, d: __m256d) -> [__m256d; 4] {
@@ -165,17 +167,6 @@ fn lanes<T>(r: [&T; 4]) -> ([__m256d; 4], [__m256d; 4]) {
     )
 }
 
-/// `acc[c] += t_c[0]; acc[c] += t_c[1]; acc[c] += t_c[2]; acc[c] += t_c[3]` for the four
-/// components c = a, b, c, d held in the lanes of `acc`, whose pair terms are the lanes of
-/// `ta`…`td` (lane k = the k-th pair of the group): the 4×4 transpose puts pair k's four terms
-/// in one register, so the additions run in pair order, as in the scalar loop.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn add_in_order(acc: __m256d, ta: __m256d, tb: __m256d, tc: __m256d, td: __m256d) -> __m256d {
-    let [p0, p1, p2, p3] = transpose(ta, tb, tc, td);
-    add(add(add(add(acc, p0), p1), p2), p3)
-}
-
 #[target_feature(enable = "avx2")]
 #[inline]
 fn to_array(v: __m256d) -> [f64; 4] {
@@ -185,11 +176,13 @@ fn to_array(v: __m256d) -> [f64; 4] {
     out
 }
 
-/// The velocity-gradient sum `Σⱼ mⱼ vᵢⱼ ⊗ ∇ᵢWᵢⱼ` of particle `ki` over the first
-/// `4·⌊n/4⌋` entries of its neighbour list `list`, with the pairs in support and their kernel
-/// factors written to the front of `j_out`, `f_out` — what `loops::gradient_sums` computes
-/// for the same entries (without the moment matrix). Returns the sum, the number of pairs
-/// written and the number of list entries consumed; the caller sums the rest.
+/// The four partial sums of the velocity gradient `Σⱼ mⱼ vᵢⱼ ⊗ ∇ᵢWᵢⱼ` of particle `ki` over
+/// the first `4·⌊n/4⌋` entries of its neighbour list `list` (partial l holds the entries at
+/// positions l, l + 4, …), with the pairs in support and their kernel factors written to the
+/// front of `j_out`, `f_out` — what `loops::gradient_sums` computes for the same entries
+/// (without the moment matrix). Writes the partials to `g` (written, not added to: its
+/// values on entry are ignored) and returns the number of pairs written and the number of
+/// list entries consumed; the caller adds the rest.
 ///
 /// # Safety
 /// The CPU must have AVX2 ([`available`]).
@@ -200,7 +193,8 @@ pub(crate) fn gradient_chunks(
     ki: &KinRecord,
     j_out: &mut [u32],
     f_out: &mut [f64],
-) -> (Mat3, usize, usize) {
+    g: &mut [Mat3; 4],
+) -> (usize, usize) {
     let zero = _mm256_setzero_pd();
     let one = _mm256_set1_pd(1.0);
     let two = _mm256_set1_pd(2.0);
@@ -209,8 +203,8 @@ pub(crate) fn gradient_chunks(
     let c225 = _mm256_set1_pd(2.25);
     let minus_075 = _mm256_set1_pd(-0.75);
     let ([xi, yi, zi, hi], [vxi, vyi, vzi, _]) = splat(ki);
-    // Lanes: (g00, g01, g02, g10), (g11, g12, g20, g21), (g22, −, −, −).
-    let (mut acc0, mut acc1, mut acc2) = (zero, zero, zero);
+    // acc[3a + b] holds component (a, b) of the four partials, partial l in lane l.
+    let mut acc = [zero; 9];
     let mut c = 0;
     let mut chunks = list.chunks_exact(4);
     for js in &mut chunks {
@@ -242,27 +236,20 @@ pub(crate) fn gradient_chunks(
         let outer = mul(mul(mul(minus_075, t), t), inv_q);
         let shape = _mm256_blendv_pd(outer, inner, _mm256_cmp_pd::<_CMP_LT_OQ>(q, one));
         let f = mul(norm, shape);
-        // equations::velocity_gradient_pair: (m vᵢⱼ) ⊗ (d F).
+        // equations::velocity_gradient_pair: (m vᵢⱼ) ⊗ (d F); the terms of lanes outside the
+        // support are masked to +0 (whatever they were, even NaN, as the scalar loop skips them).
         let (gx, gy, gz) = (mul(dx, f), mul(dy, f), mul(dz, f));
-        let sax = mul(m, sub(vxi, vxj));
-        let say = mul(m, sub(vyi, vyj));
-        let saz = mul(m, sub(vzi, vzj));
-        let keep = |t: __m256d| and(t, inside);
-        acc0 = add_in_order(
-            acc0,
-            keep(mul(sax, gx)),
-            keep(mul(sax, gy)),
-            keep(mul(sax, gz)),
-            keep(mul(say, gx)),
-        );
-        acc1 = add_in_order(
-            acc1,
-            keep(mul(say, gy)),
-            keep(mul(say, gz)),
-            keep(mul(saz, gx)),
-            keep(mul(saz, gy)),
-        );
-        acc2 = add_in_order(acc2, keep(mul(saz, gz)), zero, zero, zero);
+        let sa = [
+            mul(m, sub(vxi, vxj)),
+            mul(m, sub(vyi, vyj)),
+            mul(m, sub(vzi, vzj)),
+        ];
+        let term = |a: __m256d, b: __m256d| and(mul(a, b), inside);
+        for (a, sa) in sa.into_iter().enumerate() {
+            acc[3 * a] = add(acc[3 * a], term(sa, gx));
+            acc[3 * a + 1] = add(acc[3 * a + 1], term(sa, gy));
+            acc[3 * a + 2] = add(acc[3 * a + 2], term(sa, gz));
+        }
         // Compaction without branches (which lanes are inside is random): the lanes inside
         // are permuted to the front of f and of the four indices (bit patterns moved, not
         // computed with), both written whole at the next free slot, and the slot advanced by
@@ -284,22 +271,21 @@ pub(crate) fn gradient_chunks(
         }
         c += bits.count_ones() as usize;
     }
-    let (a0, a1, a2) = (to_array(acc0), to_array(acc1), to_array(acc2));
-    let g = Mat3 {
-        m: [
-            [a0[0], a0[1], a0[2]],
-            [a0[3], a1[0], a1[1]],
-            [a1[2], a1[3], a2[0]],
-        ],
-    };
-    (g, c, list.len() - chunks.remainder().len())
+    let a = acc.map(|v| to_array(v));
+    for (l, g) in g.iter_mut().enumerate() {
+        for (c, v) in g.m.iter_mut().flatten().zip(&a) {
+            *c = v[l];
+        }
+    }
+    (c, list.len() - chunks.remainder().len())
 }
 
-/// The momentum-loop sums of particle i (records `ki`, `si`) over the first `4·⌊n/4⌋` of its
-/// pairs in support (`js`, kernel factors `fs`), without artificial stress and kernel
-/// correction: `Σⱼ mⱼ(σᵢ/ρᵢ² + σⱼ/ρⱼ² − Πᵢⱼ I)·∇ᵢWᵢⱼ` and `Σⱼ ½ mⱼ Πᵢⱼ vᵢⱼ·∇ᵢWᵢⱼ`, operation by
-/// operation as `loops::forces` computes them. Returns the two sums and the number of pairs
-/// consumed; the caller sums the rest.
+/// The four partial sums (partial l: the pairs at positions l, l + 4, …) of the momentum-loop
+/// sums of particle i (records `ki`, `si`) over the first `4·⌊n/4⌋` of its pairs in support
+/// (`js`, kernel factors `fs`), without artificial stress and kernel correction:
+/// `Σⱼ mⱼ(σᵢ/ρᵢ² + σⱼ/ρⱼ² − Πᵢⱼ I)·∇ᵢWᵢⱼ` and `Σⱼ ½ mⱼ Πᵢⱼ vᵢⱼ·∇ᵢWᵢⱼ`, operation by operation as
+/// `loops::forces` computes them. Returns the partials of the two sums and the number of pairs
+/// consumed; the caller adds the rest.
 ///
 /// # Safety
 /// The CPU must have AVX2 ([`available`]).
@@ -314,7 +300,7 @@ pub(crate) fn force_chunks(
     fs: &[f64],
     alpha: f64,
     beta: f64,
-) -> (Vec3, f64, usize) {
+) -> ([Vec3; 4], [f64; 4], usize) {
     let zero = _mm256_setzero_pd();
     let one = _mm256_set1_pd(1.0);
     let one_half = _mm256_set1_pd(0.5);
@@ -333,8 +319,8 @@ pub(crate) fn force_chunks(
     ];
     let ci = _mm256_set1_pd(si.c);
     let rhoi = _mm256_set1_pd(si.rho);
-    // Lanes: (acc.x, acc.y, acc.z, q̇).
-    let mut acc = zero;
+    // The partials of acc.x, acc.y, acc.z and q̇, partial l in lane l.
+    let mut acc = [zero; 4];
     let n = js.len() - js.len() % 4;
     for (jc, fc) in js[..n].chunks_exact(4).zip(fs[..n].chunks_exact(4)) {
         let k = four(kin, jc);
@@ -382,10 +368,12 @@ pub(crate) fn force_chunks(
         // equations::viscous_heating_pair.
         let vg = add(add(mul(vx, gx), mul(vy, gy)), mul(vz, gz));
         let qd = mul(mul(mul(one_half, m), pi), vg);
-        acc = add_in_order(acc, ax, ay, az, qd);
+        for (acc, term) in acc.iter_mut().zip([ax, ay, az, qd]) {
+            *acc = add(*acc, term);
+        }
     }
-    let a = to_array(acc);
-    (Vec3::new(a[0], a[1], a[2]), a[3], n)
+    let [x, y, z, q] = acc.map(|v| to_array(v));
+    ([0, 1, 2, 3].map(|l| Vec3::new(x[l], y[l], z[l])), q, n)
 }
 
 #[cfg(test)]
