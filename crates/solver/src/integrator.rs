@@ -19,7 +19,7 @@ use crate::equations;
 use crate::guard::{Instability, SimError, check_particles};
 use crate::loops::{self, ForceParams, KinRecord, StressRecord};
 use crate::material::{Material, StateColumns, StrainIncrement};
-use crate::simulation::Simulation;
+use crate::simulation::{MaterialOut, Simulation};
 use crate::tensor::{Sym3, Vec3};
 use crate::wall::{self, WallAction};
 use rayon::prelude::*;
@@ -354,38 +354,38 @@ impl<M: Material> Simulation<M> {
         const MATERIAL_PIECE: usize = 256;
         let n = self.p.len();
         let material = &self.material;
-        let state = &self.state;
         let (l, p) = (&self.l, &self.p);
         let scale = self.scale.as_deref();
-        self.mat_out.clear();
+        self.mat_out.resize(n, MaterialOut::default());
         // A panic inside a material must not unwind through rayon into the caller: it becomes
-        // an error value.
+        // an error value (the run ends there; histories of the points already updated in this
+        // step are then one step ahead of the rest).
+        let (state, mat_out) = (&mut self.state, &mut self.mat_out);
         let result = catch_unwind(AssertUnwindSafe(|| {
-            (0..n)
-                .into_par_iter()
-                .with_max_len(MATERIAL_PIECE)
-                .map(|i| {
-                    let mut s = state.get(i);
-                    let li = &l[i];
-                    let spin = li.skew().scale(dt);
-                    let d = li.sym();
-                    let old = p.sigma[i].rotate_by_spin(spin);
-                    let inc = StrainIncrement {
-                        sigma_rotated: old,
-                        deps: d.scale(dt),
-                        spin,
-                        dt,
-                        rho: p.rho[i],
-                    };
-                    // One predictable branch: the homogeneous material takes `update`.
-                    let new = match scale {
-                        None => material.update(&mut s, &inc),
-                        Some(k) => material.update_scaled(&mut s, &inc, k[i]),
-                    };
-                    let de = dt * equations::stress_power(&(old + new).scale(0.5), &d, p.rho[i]);
-                    (s, new, de)
-                })
-                .collect_into_vec(&mut self.mat_out)
+            state.update_all(mat_out, MATERIAL_PIECE, |i, s, out| {
+                let li = &l[i];
+                let spin = li.skew().scale(dt);
+                let d = li.sym();
+                let old = p.sigma[i].rotate_by_spin(spin);
+                let inc = StrainIncrement {
+                    sigma_rotated: old,
+                    deps: d.scale(dt),
+                    spin,
+                    dt,
+                    rho: p.rho[i],
+                };
+                // One predictable branch: the homogeneous material takes `update`.
+                let new = match scale {
+                    None => material.update(s, &inc),
+                    Some(k) => material.update_scaled(s, &inc, k[i]),
+                };
+                *out = MaterialOut {
+                    sigma: new,
+                    de: dt * equations::stress_power(&(old + new).scale(0.5), &d, p.rho[i]),
+                    damage: material.damage(s),
+                    eroded: material.eroded(s),
+                };
+            })
         }));
         if let Err(e) = result {
             let msg = crate::guard::panic_message(e.as_ref());
@@ -396,22 +396,20 @@ impl<M: Material> Simulation<M> {
                 reason: Instability::MaterialPanic(msg),
             });
         }
-        // The history columns and the particle columns, each written in parallel.
-        self.state.set_all(&self.mat_out, |(s, _, _)| *s);
-        let (mat_out, material, p) = (&self.mat_out, &self.material, &mut self.p);
+        // The particle columns, written in parallel.
+        let (mat_out, p) = (&self.mat_out, &mut self.p);
         p.sigma
             .par_iter_mut()
             .zip(p.e.par_iter_mut())
             .zip(p.d_brittle.par_iter_mut().zip(p.d_ductile.par_iter_mut()))
             .zip(p.eroded.par_iter_mut())
             .zip(mat_out.par_iter())
-            .for_each(|((((sigma, e), (db, dd)), er), (s, new, de))| {
-                *sigma = *new;
-                *e += *de;
-                let d = material.damage(s);
-                *db = d.brittle;
-                *dd = d.ductile;
-                *er = material.eroded(s);
+            .for_each(|((((sigma, e), (db, dd)), er), out)| {
+                *sigma = out.sigma;
+                *e += out.de;
+                *db = out.damage.brittle;
+                *dd = out.damage.ductile;
+                *er = out.eroded;
             });
         Ok(())
     }

@@ -5,7 +5,7 @@
 
 use crate::guard::Domain;
 use crate::loops::{ForceOut, KinRecord, Lanes, StressRecord, SupportPairs};
-use crate::material::{Material, PointScale, StateColumns};
+use crate::material::{Damage, Material, PointScale, StateColumns};
 use crate::neighbours::{CellGrid, NeighbourList, bounding_box};
 use crate::particles::Particles;
 use crate::platen::{Platen, PlatenGeom};
@@ -128,6 +128,17 @@ impl WallLedger {
     }
 }
 
+/// What one particle's material update hands to the particle columns.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct MaterialOut {
+    /// The new Cauchy stress.
+    pub sigma: Sym3,
+    /// Specific internal-energy increment of the step.
+    pub de: f64,
+    pub damage: Damage,
+    pub eroded: bool,
+}
+
 /// One SPH body with its material.
 #[derive(Debug)]
 pub struct Simulation<M: Material> {
@@ -178,7 +189,7 @@ pub struct Simulation<M: Material> {
     pub(crate) b: Vec<Mat3>,
     pub(crate) sb: Vec<Mat3>,
     pub(crate) fout: Vec<ForceOut>,
-    pub(crate) mat_out: Vec<(M::State, Sym3, f64)>,
+    pub(crate) mat_out: Vec<MaterialOut>,
     pub(crate) wall_out: Vec<WallAction>,
     /// Velocities before a kick, for the platens' work (empty without platens).
     pub(crate) v_before: Vec<Vec3>,

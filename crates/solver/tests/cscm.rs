@@ -1156,35 +1156,42 @@ fn characteristic_length_in_spacings() {
 }
 
 #[test]
-fn columns_written_in_parallel_equal_one_by_one() {
-    // StateColumns::set_all (the integrator's history write-back, split into disjoint column
-    // slices filled side by side) against `set` for every point, on more points than one
-    // serial piece (2,048) so that the columns are split, with points that differ in every
-    // kind of field.
+fn columns_updated_in_parallel_equal_one_by_one() {
+    // StateColumns::update_all (the integrator's in-place history update, split into disjoint
+    // column slices updated side by side) against get/set for every point, on more points than
+    // one piece so that the columns are split, with updates that change every kind of field
+    // and depend on the point's index and old value.
     let m = paper();
     let n = 5000;
-    let mut pts = Vec::with_capacity(n);
-    for i in 0..n {
-        let mut s = m.initial_state();
+    let step = |i: usize, s: &mut CscmState| {
         s.kappa += i as f64;
         s.d_b = i as f64 / n as f64;
-        s.r_b = 1.0 + i as f64;
-        s.eroded = i % 7 == 0;
-        s.sigma = Sym3::new(i as f64, -(i as f64), 0.5, 1.0, 2.0, 3.0);
-        pts.push((s, i));
-    }
+        s.r_b += 1.0 + i as f64;
+        s.eroded = i.is_multiple_of(7);
+        s.sigma = Sym3::new(i as f64, -(i as f64), 0.5, 1.0, 2.0, s.sigma.0[5] + 3.0);
+    };
     let mut a = CscmColumns::with_capacity(n);
     let mut b = CscmColumns::with_capacity(n);
-    for _ in 0..n {
-        a.push(m.initial_state());
-        b.push(m.initial_state());
+    for i in 0..n {
+        let mut s = m.initial_state();
+        s.sigma.0[5] = i as f64;
+        a.push(s);
+        b.push(s);
     }
-    for (i, (s, _)) in pts.iter().enumerate() {
-        a.set(i, *s);
+    let mut out_a = vec![0usize; n];
+    for (i, o) in out_a.iter_mut().enumerate() {
+        let mut s = a.get(i);
+        step(i, &mut s);
+        a.set(i, s);
+        *o = 3 * i;
     }
-    b.set_all(&pts, |(s, _)| *s);
+    let mut out_b = vec![0usize; n];
+    b.update_all(&mut out_b, 256, |i, s, o| {
+        step(i, s);
+        *o = 3 * i;
+    });
+    assert_eq!(out_a, out_b);
     for i in 0..n {
         assert_eq!(a.get(i), b.get(i), "point {i}");
-        assert_eq!(b.get(i), pts[i].0, "point {i}");
     }
 }

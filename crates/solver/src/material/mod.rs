@@ -97,12 +97,23 @@ pub trait StateColumns: Clone + Send + Sync + std::fmt::Debug {
     fn get(&self, i: usize) -> Self::Point;
     fn set(&mut self, i: usize, p: Self::Point);
     fn push(&mut self, p: Self::Point);
-    /// `set(i, point(&src[i]))` for every i (`src` as long as the columns), in parallel where
-    /// the storage allows it (the materials' columns split into disjoint slices); the default
-    /// is the serial loop.
-    fn set_all<T: Sync>(&mut self, src: &[T], point: impl Fn(&T) -> Self::Point + Sync) {
-        for (i, t) in src.iter().enumerate() {
-            self.set(i, point(t));
+    /// `f(i, &mut point_i, &mut out[i])` for every point i (`out` as long as the columns), each
+    /// point read from its columns and written back in place, in parallel pieces of at most
+    /// `piece` points where the storage allows it (the materials' columns split into disjoint
+    /// slices); the default is the serial loop. Every point is updated on its own, so the
+    /// result does not depend on the split. Should `f` panic, the points before it in its
+    /// piece (and in other pieces) are already updated.
+    fn update_all<O: Send>(
+        &mut self,
+        out: &mut [O],
+        piece: usize,
+        f: impl Fn(usize, &mut Self::Point, &mut O) + Sync,
+    ) {
+        let _ = piece;
+        for (i, o) in out.iter_mut().enumerate() {
+            let mut p = self.get(i);
+            f(i, &mut p, o);
+            self.set(i, p);
         }
     }
     /// Reorder so that new position `k` holds old position `order[k]`.
@@ -241,24 +252,35 @@ macro_rules! material_state {
                 self.len += 1;
                 $( self.$field.push(_p.$field); )*
             }
-            fn set_all<T: Sync>(&mut self, src: &[T], point: impl Fn(&T) -> $point + Sync) {
+            fn update_all<O: Send>(
+                &mut self,
+                out: &mut [O],
+                piece: usize,
+                f: impl Fn(usize, &mut $point, &mut O) + Sync,
+            ) {
                 // Every column split at the same index, recursively, into disjoint slices that
-                // rayon fills side by side (no allocation: the halves live on the stack).
+                // rayon updates side by side (no allocation: the halves live on the stack).
                 struct Part<'a> {
                     $( $field: &'a mut [$ty], )*
                     _cols: std::marker::PhantomData<&'a mut ()>,
                 }
                 #[allow(unused_mut)]
-                fn fill<T: Sync, F: Fn(&T) -> $point + Sync>(mut p: Part<'_>, src: &[T], f: &F) {
-                    const SERIAL: usize = 2048;
-                    if src.len() <= SERIAL {
-                        for (_k, t) in src.iter().enumerate() {
-                            let _q = f(t);
+                fn run<O: Send, F: Fn(usize, &mut $point, &mut O) + Sync>(
+                    mut p: Part<'_>,
+                    out: &mut [O],
+                    first: usize,
+                    piece: usize,
+                    f: &F,
+                ) {
+                    if out.len() <= piece {
+                        for (_k, o) in out.iter_mut().enumerate() {
+                            let mut _q = $point { $( $field: p.$field[_k] ),* };
+                            f(first + _k, &mut _q, o);
                             $( p.$field[_k] = _q.$field; )*
                         }
                         return;
                     }
-                    let mid = src.len() / 2;
+                    let mid = out.len() / 2;
                     let lo = Part {
                         $( $field: {
                             let (h, t) = std::mem::take(&mut p.$field).split_at_mut(mid);
@@ -267,15 +289,18 @@ macro_rules! material_state {
                         }, )*
                         _cols: std::marker::PhantomData,
                     };
-                    let (s_lo, s_hi) = src.split_at(mid);
-                    rayon::join(|| fill(lo, s_lo, f), || fill(p, s_hi, f));
+                    let (o_lo, o_hi) = out.split_at_mut(mid);
+                    rayon::join(
+                        || run(lo, o_lo, first, piece, f),
+                        || run(p, o_hi, first + mid, piece, f),
+                    );
                 }
-                assert_eq!(src.len(), self.len, "set_all: one source item per point");
+                assert_eq!(out.len(), self.len, "update_all: one output per point");
                 let all = Part {
                     $( $field: &mut self.$field[..], )*
                     _cols: std::marker::PhantomData,
                 };
-                fill(all, src, &point);
+                run(all, out, 0, piece.max(1), &f);
             }
             fn permute(&mut self, _order: &[u32]) {
                 debug_assert_eq!(_order.len(), self.len);
