@@ -51,6 +51,20 @@ pub fn tau_brittle(sqrt_e: f64, eps: &Sym3) -> f64 {
     sqrt_e * eps.eigenvalues()[0].max(0.0)
 }
 
+/// An upper bound of [`tau_brittle`] without the eigenvalues: `ε_1 ≤ tr ε/3 + √(⅔ e:e)`
+/// (e = dev ε; a traceless symmetric tensor's largest eigenvalue is at most √(2/3) of its
+/// norm, with equality for axisymmetric ones), raised by 10⁻⁹ of the tensor's size so that it
+/// bounds the rounded eigenvalue too (whose error is of order 10⁻¹⁶ of that size). Lets the
+/// damage step skip the eigenvalues when the threshold cannot be passed.
+#[inline]
+pub fn tau_brittle_bound(sqrt_e: f64, eps: &Sym3) -> f64 {
+    let mean = eps.mean();
+    let e = eps.dev();
+    let dev_norm = e.ddot(&e).sqrt();
+    let size = mean.abs() + dev_norm;
+    sqrt_e * (mean + (2.0f64 / 3.0).sqrt() * dev_norm + 1e-9 * size).max(0.0)
+}
+
 /// Ductile energy-type measure `τ_d = √(½ σ:ε)` with the undamaged stress and the total strain
 /// (0 when σ:ε < 0).
 #[inline]

@@ -32,7 +32,7 @@ pub use params::{
 
 use self::damage::{
     DuctileTable, EnergyInterpolation, ReferencePath, applied_damage, brittle_softening,
-    damage_shape, ductile_dmax, pmod_factor, tau_brittle, tau_ductile,
+    damage_shape, ductile_dmax, pmod_factor, tau_brittle, tau_brittle_bound, tau_ductile,
 };
 use self::plasticity::{PlasticPoint, Plasticity};
 use self::rate::{RateModel, effective_strain_rate, gamma};
@@ -436,7 +436,12 @@ impl Cscm {
         let i1 = -st.sigma.trace();
         let brittle_state =
             i1 < 0.0 || (self.principal_mode() && self.tension_dominated(&st.sigma));
-        if st.yielded_t && brittle_state {
+        // The bound first: for a point that is not opening further it settles that the
+        // threshold is not passed without the eigenvalues (the same outcome, bit for bit).
+        if st.yielded_t
+            && brittle_state
+            && tau_brittle_bound(self.sqrt_e, &st.eps) > st.r_b * GROWTH_GATE
+        {
             let tau = tau_brittle(self.sqrt_e, &st.eps);
             if tau > st.r_b * GROWTH_GATE {
                 st.r_b = tau;

@@ -3,7 +3,7 @@
 //! §3).
 
 use super::params::CscmParams;
-use super::surfaces::{Surfaces, bisect, rubin, rubin_angle};
+use super::surfaces::{Surfaces, bisect, rubin_angle};
 use crate::material::elastic::hooke_increment;
 use crate::tensor::Sym3;
 
@@ -22,6 +22,17 @@ const MAX_IT: usize = 60;
 pub const TOL_REL: f64 = 1e-12;
 /// Absolute floor of that tolerance, Pa² (√ = 1e-3 Pa), for states at the apex.
 pub const TOL_ABS: f64 = 1e-6;
+/// The iteration converges quadratically once it is close: from an iterate with relative
+/// residual `|f|/max(J2, ℜ²Ff²) ≤ √TOL_REL` the next one lies within `TOL_REL` (counted over
+/// the 6.8 million returns of the homogeneous paper specimen: of the 6.7 million steps taken
+/// from below this level, all but 2,500 (0.04 %) landed within the tolerance, the rest within
+/// 10⁻¹¹, where the round-off of f itself is). A step taken from there unmodified (not capped,
+/// not a vertex projection, not moving the cap) therefore ends the return without evaluating f
+/// once more to confirm it — provided the iteration has shown that it is converging
+/// quadratically: the residual fell by at least 10³ in the step before. A step that hardens
+/// the cap is always checked: the robustness test's random states found one such return that
+/// ended at 10⁻⁶ of the scale with the shortcut, although its residual had fallen by 10³.
+pub const TOL_LAST: f64 = 1e-6;
 
 /// Vertices of the deviatoric section on the meridians (β̂ = ±π/6, see `surfaces::rubin`):
 /// the angular part of the correction `−δλ C:n` turns the deviator by
@@ -36,24 +47,31 @@ pub const TOL_ABS: f64 = 1e-6;
 /// triaxial compression) would respond discontinuously to arbitrarily small asymmetric strain
 /// increments. Returns `None` when the step does not cross a meridian.
 /// `w_ang` is the angular weight of the iteration (see `return_map`).
+///
+/// The angles are compared through their sines and cosines, without inverse trigonometric
+/// functions: with the turn τ = Δβ̂ ∈ (−π/2, π/2) (the radial part is positive, 2Gδλ ≤ 0.9)
+/// and the distances γc = π/6 − β̂, γt = π/6 + β̂ ∈ [0, π/3] to the compression and tension
+/// meridians, the step crosses the first when `sin(τ − γc) > 0` and the second when
+/// `sin(τ + γt) < 0`; `β_m − β̂` is then γc or −γt.
 fn corner_projection(
     y: &super::surfaces::YieldEval,
     sig: &Sym3,
     two_g_dl: f64,
     w_ang: f64,
 ) -> Option<Sym3> {
-    let pi6 = std::f64::consts::FRAC_PI_6;
     let radial = y.rho * (1.0 - two_g_dl);
     let angular = two_g_dl * w_ang * y.df_dbeta / y.rho;
-    let turn = angular.atan2(radial);
-    let target = if y.beta_hat + turn > pi6 {
-        pi6
-    } else if y.beta_hat + turn < -pi6 {
-        -pi6
+    let (sb, cb) = (y.sin_beta, y.cos_beta);
+    let h = 0.5 * 3f64.sqrt();
+    let (s_c, c_c) = (0.5 * cb - h * sb, h * cb + 0.5 * sb);
+    let (s_t, c_t) = (0.5 * cb + h * sb, h * cb - 0.5 * sb);
+    let (sd, cd) = if angular * c_c - radial * s_c > 0.0 {
+        (s_c, c_c)
+    } else if angular * c_t + radial * s_t < 0.0 {
+        (-s_t, c_t)
     } else {
         return None;
     };
-    let (sd, cd) = (target - y.beta_hat).sin_cos();
     let em = y.s.scale(cd / y.rho) + y.e_beta.scale(sd);
     Some(Sym3::iso(sig.mean()) + em.scale(y.s.ddot(&em).max(0.0)))
 }
@@ -275,6 +293,15 @@ impl Plasticity {
         18.0 * self.k * (y.rubin * y.rubin * dff * dff) <= 4.0 * self.g
     }
 
+    /// Whether the iterate `y` is converged, `|f| ≤ TOL_REL·max(J2, ℜ²Ff²) + TOL_ABS`, and its
+    /// relative residual `|f|/max(J2, ℜ²Ff²)` (see [`TOL_LAST`]).
+    #[inline]
+    fn converged(&self, y: &super::surfaces::YieldEval) -> (bool, f64) {
+        let scale = y.j2.max(y.rubin * y.rubin * y.ff * y.ff);
+        let f = y.f.abs();
+        (f <= TOL_REL * scale + TOL_ABS, f / scale)
+    }
+
     /// Return of a hydrostatic trial beyond the cap to the cap tip `I1 = X`, with hardening:
     /// compaction `Δ = (I1_T − X)/(3K)` and, once the compaction passes the level at which the
     /// current cap sits, `X` solves `εv + (I1_T − X)/(3K) = εv^p(X)` (decreasing in X).
@@ -331,9 +358,16 @@ impl Plasticity {
         let j2t = 0.5 * st.ddot(&st);
         let sj2t = j2t.sqrt();
         let s = &self.surf;
+        // A trial the iteration would carry to the apex from its first iterate goes there at
+        // once, before the tangent-cone test (which would send it there too): the same return,
+        // without that test's cost. Only when the trial does not already pass as converged,
+        // which the iteration tests first.
+        if i1t < s.i1_cut && !self.converged(&first).0 && self.drawn_to_apex(&first) {
+            return self.apex(pt, trial);
+        }
         if i1t < s.i1_cut {
             let (_, bh) = rubin_angle(j2t, st.det());
-            let rr = rubin(bh, 1.0 / 3f64.sqrt(), 0.5).r;
+            let rr = s.tension_shape.at(bh).r;
             let slope = rr * s.shear(s.i1_cut).1;
             if sj2t * 9.0 * k * slope <= g * (s.i1_cut - i1t) {
                 return self.apex(pt, trial);
@@ -351,13 +385,17 @@ impl Plasticity {
 
         let mut sig = *trial;
         let mut first = Some(first);
+        let mut previous = f64::INFINITY;
         for it in 0..MAX_IT {
             let y = match first.take() {
                 Some(y) => y,
                 None => s.eval(&sig, pt.kappa),
             };
-            let tol = TOL_REL * y.j2.max(y.rubin * y.rubin * y.ff * y.ff) + TOL_ABS;
-            if y.f.abs() <= tol {
+            let (converged, residual) = self.converged(&y);
+            // Quadratic convergence shown: close, and at least 1000 times closer than before.
+            let last = residual <= TOL_LAST && residual <= 1e-3 * previous;
+            previous = residual;
+            if converged {
                 pt.sigma = sig;
                 return ReturnKind::Surface(it);
             }
@@ -388,6 +426,8 @@ impl Plasticity {
                     hard = y.df_dkappa * self.dkappa_depsv(pt.kappa) * compaction_rate;
                 }
             }
+            // A step that moves the cap (hardening) may converge only linearly: not "plain".
+            let mut plain = hard == 0.0;
             let denom = (ncn + hard).max(0.1 * ncn);
             if denom.is_nan() || denom <= 0.0 || !denom.is_finite() {
                 break;
@@ -395,6 +435,7 @@ impl Plasticity {
             let mut dl = y.f / denom;
             if 2.0 * g * dl > 0.9 {
                 dl = 0.9 / (2.0 * g);
+                plain = false;
             }
             if y.df_dbeta != 0.0
                 && y.rho > 0.0
@@ -412,6 +453,10 @@ impl Plasticity {
             }
             if !sig.is_finite() {
                 break;
+            }
+            if last && plain {
+                pt.sigma = sig;
+                return ReturnKind::Surface(it + 1);
             }
         }
         self.fallback(pt, &sig, trial)

@@ -34,6 +34,15 @@ fn exp_c1(x: f64) -> (f64, f64) {
 /// (a circular section), our choice — LS-DYNA's handling is not documented in the text read.
 const Q_MIN: f64 = 0.5;
 const Q_MAX: f64 = 1.0;
+/// A lower bound of ℜ under tensile pressure (Q1 = 1/√3, Q2 = ½; see
+/// [`Surfaces::clearly_elastic`]).
+const R_MIN_TENSION: f64 = 0.5 * (1.0 - 1e-6);
+/// `ℜ ≥ RATIO_BOUND·min(Q1, Q2)` for all angles and Q1, Q2 ∈ [0.5, 1] (see
+/// [`Surfaces::clearly_elastic`]).
+const RATIO_BOUND: f64 = 0.92;
+/// Q1 and Q2 under tensile pressure (I1 < 0), where the fits are not used (§2.3).
+const Q1_TENSION: f64 = 0.577_350_269_189_625_8; // 1/√3
+const Q2_TENSION: f64 = 0.5;
 
 /// The constants of the yield surfaces, SI.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,6 +65,8 @@ pub struct Surfaces {
     pub kappa0: f64,
     /// Tensile cut-off `I1_cut < 0` where `Ff(I1_cut) = 0`, Pa.
     pub i1_cut: f64,
+    /// The Rubin shape under tensile pressure (Q1 = 1/√3, Q2 = ½, see [`Surfaces::q1`]).
+    pub tension_shape: RubinShape,
 }
 
 /// Rubin's ℜ and its partial derivatives at one (β̂, Q1, Q2).
@@ -80,48 +91,96 @@ pub struct RubinValue {
 /// treats them (plasticity.rs). The derivatives follow by implicit differentiation of
 /// the two quadratics (`∂ℜ/∂x = −(∂b2 ℜ² + ∂b1 ℜ + ∂b0)/(2b2ℜ + b1)`, the same for a).
 pub fn rubin(beta_hat: f64, q1: f64, q2: f64) -> RubinValue {
-    let sqrt3 = 3f64.sqrt();
-    let a0 = 2.0 * q1 * q1 * (q2 - 1.0);
-    let a1 = sqrt3 * q2 + 2.0 * q1 * (q2 - 1.0);
-    let a2 = q2;
-    let disc_a = (a1 * a1 - 4.0 * a2 * a0).max(0.0).sqrt();
-    let a = (-a1 + disc_a) / (2.0 * a2);
-    // ∂P/∂a of P(a) = a2 a² + a1 a + a0 is 2 a2 a + a1 = disc_a (> 0 in the clamped range).
-    let dpa = disc_a.max(1e-300);
-    let da_dq1 = -(2.0 * (q2 - 1.0) * a + 4.0 * q1 * (q2 - 1.0)) / dpa;
-    let da_dq2 = -(a * a + (sqrt3 + 2.0 * q1) * a + 2.0 * q1 * q1) / dpa;
-    let b = (2.0 * q1 + a).powi(2) - 3.0;
-    let db_dq1 = 2.0 * (2.0 * q1 + a) * (2.0 + da_dq1);
-    let db_dq2 = 2.0 * (2.0 * q1 + a) * da_dq2;
+    RubinShape::new(q1, q2).at(beta_hat)
+}
 
-    let (sb, cb) = beta_hat.sin_cos();
-    let c = cb - a * sb;
-    let b0 = -(3.0 + b - a * a) / 4.0;
-    let b1 = a * c;
-    let b2 = c * c + b * sb * sb;
-    let disc = (b1 * b1 - 4.0 * b2 * b0).max(0.0).sqrt();
-    let r = (-b1 + disc) / (2.0 * b2);
-    let dg = disc.max(1e-300); // = 2 b2 ℜ + b1
+/// The part of [`rubin`] that depends on the strength ratios only: `a`, `b` and their
+/// derivatives in Q1 and Q2. Under tensile pressure Q1 and Q2 are constants, so the shape there
+/// is formed once ([`Surfaces::tension_shape`]) instead of at every evaluation; the arithmetic
+/// is the same, so are the bits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RubinShape {
+    a: f64,
+    b: f64,
+    da_dq1: f64,
+    da_dq2: f64,
+    db_dq1: f64,
+    db_dq2: f64,
+}
 
-    // β̂ derivative (b0 does not depend on β̂).
-    let dc_db = -sb - a * cb;
-    let db1_db = a * dc_db;
-    let db2_db = 2.0 * c * dc_db + 2.0 * b * sb * cb;
-    let d_beta = -(db2_db * r * r + db1_db * r) / dg;
+impl RubinShape {
+    /// The shape of the section with ratios Q1, Q2.
+    #[inline]
+    pub fn new(q1: f64, q2: f64) -> RubinShape {
+        let sqrt3 = 3f64.sqrt();
+        let a0 = 2.0 * q1 * q1 * (q2 - 1.0);
+        let a1 = sqrt3 * q2 + 2.0 * q1 * (q2 - 1.0);
+        let a2 = q2;
+        let disc_a = (a1 * a1 - 4.0 * a2 * a0).max(0.0).sqrt();
+        let a = (-a1 + disc_a) / (2.0 * a2);
+        // ∂P/∂a of P(a) = a2 a² + a1 a + a0 is 2 a2 a + a1 = disc_a (> 0 in the clamped range).
+        let dpa = disc_a.max(1e-300);
+        let da_dq1 = -(2.0 * (q2 - 1.0) * a + 4.0 * q1 * (q2 - 1.0)) / dpa;
+        let da_dq2 = -(a * a + (sqrt3 + 2.0 * q1) * a + 2.0 * q1 * q1) / dpa;
+        let b = (2.0 * q1 + a).powi(2) - 3.0;
+        let db_dq1 = 2.0 * (2.0 * q1 + a) * (2.0 + da_dq1);
+        let db_dq2 = 2.0 * (2.0 * q1 + a) * da_dq2;
+        RubinShape {
+            a,
+            b,
+            da_dq1,
+            da_dq2,
+            db_dq1,
+            db_dq2,
+        }
+    }
 
-    // Derivatives through a and b.
-    let dr_dab = |da: f64, dbb: f64| {
-        let dc = -sb * da;
-        let db0 = -(dbb - 2.0 * a * da) / 4.0;
-        let db1 = da * c + a * dc;
-        let db2 = 2.0 * c * dc + dbb * sb * sb;
-        -(db2 * r * r + db1 * r + db0) / dg
-    };
-    RubinValue {
-        r,
-        d_beta,
-        d_q1: dr_dab(da_dq1, db_dq1),
-        d_q2: dr_dab(da_dq2, db_dq2),
+    /// ℜ and its derivatives at angle β̂.
+    #[inline]
+    pub fn at(&self, beta_hat: f64) -> RubinValue {
+        let (sb, cb) = beta_hat.sin_cos();
+        self.at_sin_cos(sb, cb)
+    }
+
+    /// ℜ and its derivatives at the angle with sine `sb` and cosine `cb`.
+    #[inline]
+    pub fn at_sin_cos(&self, sb: f64, cb: f64) -> RubinValue {
+        let RubinShape {
+            a,
+            b,
+            da_dq1,
+            da_dq2,
+            db_dq1,
+            db_dq2,
+        } = *self;
+        let c = cb - a * sb;
+        let b0 = -(3.0 + b - a * a) / 4.0;
+        let b1 = a * c;
+        let b2 = c * c + b * sb * sb;
+        let disc = (b1 * b1 - 4.0 * b2 * b0).max(0.0).sqrt();
+        let r = (-b1 + disc) / (2.0 * b2);
+        let dg = disc.max(1e-300); // = 2 b2 ℜ + b1
+
+        // β̂ derivative (b0 does not depend on β̂).
+        let dc_db = -sb - a * cb;
+        let db1_db = a * dc_db;
+        let db2_db = 2.0 * c * dc_db + 2.0 * b * sb * cb;
+        let d_beta = -(db2_db * r * r + db1_db * r) / dg;
+
+        // Derivatives through a and b.
+        let dr_dab = |da: f64, dbb: f64| {
+            let dc = -sb * da;
+            let db0 = -(dbb - 2.0 * a * da) / 4.0;
+            let db1 = da * c + a * dc;
+            let db2 = 2.0 * c * dc + dbb * sb * sb;
+            -(db2 * r * r + db1 * r + db0) / dg
+        };
+        RubinValue {
+            r,
+            d_beta,
+            d_q1: dr_dab(da_dq1, db_dq1),
+            d_q2: dr_dab(da_dq2, db_dq2),
+        }
     }
 }
 
@@ -144,19 +203,49 @@ pub fn rubin_angle(j2: f64, j3: f64) -> (f64, f64) {
 /// Rubin angle and angular direction of a deviator.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Lode {
-    pub beta_hat: f64,
+    /// `sin β̂` and `cos β̂` (β̂ ∈ [−π/6, π/6], so the cosine is at least √3/2).
+    pub sin: f64,
+    pub cos: f64,
     /// Unit `∂ê/∂β̂` (zero on a meridian, where it is undefined).
     pub e_beta: Sym3,
 }
 
-/// β̂ and `e_β̂ = ∂ê/∂β̂` at `ê = s/ρ` (ρ = |s| > 0).
+impl Lode {
+    /// β̂ itself.
+    pub fn beta_hat(&self) -> f64 {
+        self.sin.atan2(self.cos)
+    }
+}
+
+/// `sin(asin(t)/3)` for |t| ≤ 1/√2 (slightly beyond is fine), without the trigonometric
+/// functions: by the triple-angle identity `sin 3a = 3 sin a − 4 sin³a` it is the root of
+/// `g(x) = 4x³ − 3x + t` in [−sin(π/12), sin(π/12)], where `g' = 12x² − 3` stays below −2.2.
+/// Three Halley steps `x ← x − 2gg'/(2g'² − gg'')` from `t/3` (error at most 0.024, and
+/// Halley's method is cubically convergent) reach round-off: the largest error over 100,001
+/// points of [−0.7072, 0.7072] is 1.1·10⁻¹⁶ against `sin(asin(t)/3)` (and 2.7·10⁻¹³ after two
+/// steps), checked while writing this and by `lode_matches_the_trigonometric_angle`.
+#[inline]
+fn sin_third(t: f64) -> f64 {
+    let mut x = t / 3.0;
+    for _ in 0..3 {
+        let g = (4.0 * x * x - 3.0) * x + t;
+        let d = 12.0 * x * x - 3.0;
+        x -= 2.0 * g * d / (2.0 * d * d - 24.0 * g * x);
+    }
+    x
+}
+
+/// `sin β̂`, `cos β̂` and `e_β̂ = ∂ê/∂β̂` at `ê = s/ρ` (ρ = |s| > 0).
 ///
-/// In the deviatoric plane `dev(ê·ê) = −(1/√6)(u ê + cos3β̂ e_β̂)` (a short calculation with
-/// principal components), so `w = dev(ê²) + (u/√6) ê` is parallel to `−e_β̂` with length
-/// `cos 3β̂/√6`. Near a meridian (|u| → 1) `asin(u)` loses half the digits, and ℜ has a
-/// slope there (a vertex, see [`rubin`]); the distance to the meridian is therefore taken from
-/// `cos 3β̂ = √6|w|`, accurate to round-off: for |u| > ½, `β̂ = sign(u)(π/6 − asin(√6|w|)/3)`.
-/// On the meridian itself (|w| < 1e-14) the angular direction is dropped (zero).
+/// In the deviatoric plane `dev(ê·ê) = −(1/√6)(u ê + cos3β̂ e_β̂)` with `u = sin 3β̂` (a short
+/// calculation with principal components), so `w = dev(ê²) + (u/√6) ê` is parallel to
+/// `−e_β̂` with length `cos 3β̂/√6`. Near a meridian (|u| → 1) the angle is ill-determined
+/// by u, and ℜ has a slope there (a vertex, see [`rubin`]); the distance to the meridian is
+/// therefore taken from `cos 3β̂ = √6|w|`, accurate to round-off. For |u| ≤ 1/√2,
+/// `sin β̂ = sin(asin(u)/3)`; beyond, the distance δ = π/6 − |β̂| to the nearer meridian has
+/// `sin 3δ = cos 3β̂ ≤ 1/√2`, `sin δ = sin(asin(√6|w|)/3)`, and β̂'s sine and cosine follow
+/// from those of π/6 − δ ([`sin_third`] for both, no inverse trigonometric function). On the
+/// meridian itself (|w| < 1e-14) the angular direction is dropped (zero).
 #[inline]
 pub fn lode(s: &Sym3, rho: f64) -> Lode {
     let e = s.scale(1.0 / rho);
@@ -164,18 +253,21 @@ pub fn lode(s: &Sym3, rho: f64) -> Lode {
     let u = (-3.0 * 6f64.sqrt() * e.det()).clamp(-1.0, 1.0);
     let w = e.square().dev() + e.scale(u / 6f64.sqrt());
     let nw = w.norm();
-    let beta_hat = if u.abs() <= 0.5 || !nw.is_finite() {
-        u.asin() / 3.0
+    let (sin, cos) = if u.abs() <= std::f64::consts::FRAC_1_SQRT_2 || !nw.is_finite() {
+        let x = sin_third(u);
+        (x, (1.0 - x * x).sqrt())
     } else {
-        let gap = (6f64.sqrt() * nw).min(1.0).asin() / 3.0;
-        u.signum() * (std::f64::consts::FRAC_PI_6 - gap)
+        let y = sin_third((6f64.sqrt() * nw).min(1.0));
+        let cy = (1.0 - y * y).sqrt();
+        let h = 0.5 * 3f64.sqrt();
+        (u.signum() * (0.5 * cy - h * y), h * cy + 0.5 * y)
     };
     let e_beta = if nw < 1e-14 || !nw.is_finite() {
         Sym3::ZERO
     } else {
         w.scale(-1.0 / nw)
     };
-    Lode { beta_hat, e_beta }
+    Lode { sin, cos, e_beta }
 }
 
 /// The cap function and its derivatives.
@@ -207,8 +299,9 @@ pub struct YieldEval {
     pub ff: f64,
     pub rubin: f64,
     pub fc: f64,
-    /// Rubin angle β̂ ∈ [−π/6, π/6].
-    pub beta_hat: f64,
+    /// Sine and cosine of the Rubin angle β̂ ∈ [−π/6, π/6].
+    pub sin_beta: f64,
+    pub cos_beta: f64,
 }
 
 impl YieldEval {
@@ -260,6 +353,7 @@ impl Surfaces {
             r: p.r,
             kappa0: 0.0,
             i1_cut: 0.0,
+            tension_shape: RubinShape::new(Q1_TENSION, Q2_TENSION),
         };
         // Validation guarantees Ff(0) = α − λ > 0 and Ff' > 0, so a negative root exists.
         let mut lo = -p.alpha;
@@ -288,7 +382,7 @@ impl Surfaces {
     #[inline]
     pub fn q1(&self, i1: f64) -> (f64, f64) {
         if i1 < 0.0 {
-            return (1.0 / 3f64.sqrt(), 0.0);
+            return (Q1_TENSION, 0.0);
         }
         ratio(self.alpha1, self.lamda1, self.beta1, self.theta1, i1)
     }
@@ -297,9 +391,19 @@ impl Surfaces {
     #[inline]
     pub fn q2(&self, i1: f64) -> (f64, f64) {
         if i1 < 0.0 {
-            return (0.5, 0.0);
+            return (Q2_TENSION, 0.0);
         }
         ratio(self.alpha2, self.lamda2, self.beta2, self.theta2, i1)
+    }
+
+    /// The Rubin shape at pressure I1 (Q1, Q2 of [`Surfaces::q1`], [`Surfaces::q2`]).
+    #[inline]
+    pub fn shape(&self, i1: f64) -> RubinShape {
+        if i1 < 0.0 {
+            self.tension_shape
+        } else {
+            RubinShape::new(self.q1(i1).0, self.q2(i1).0)
+        }
     }
 
     /// `L(κ) = max(κ, κ0)`.
@@ -341,9 +445,17 @@ impl Surfaces {
         }
     }
 
-    /// Conservative elastic test without the Rubin function: `J2 ≤ ℜ_min² Ff² Fc` with
-    /// `ℜ_min = 0.45` implies f ≤ 0 (ℜ ≥ 0.473 over Q1, Q2 ∈ [0.5, 1] and all angles, found on
-    /// a 101×101×121 grid while writing this module). `false` means "evaluate f".
+    /// Conservative elastic test without the Rubin function: `J2 ≤ ℜ_min² Ff² Fc` implies
+    /// f ≤ 0. `false` means "evaluate f". Two bounds on ℜ, the second tried only when the
+    /// first does not settle it:
+    /// - `ℜ ≥ 0.45` everywhere (ℜ ≥ 0.473 over Q1, Q2 ∈ [0.5, 1] and all angles, found on a
+    ///   101×101×121 grid while writing this module);
+    /// - under tensile pressure, where Q1 = 1/√3 and Q2 = ½ are constants, `ℜ ≥ ½(1 − 10⁻⁶)`
+    ///   (ℜ rises from Q2 = ½ on the tension meridian; test
+    ///   `the_elastic_pre_test_bounds_hold`); under compressive pressure
+    ///   `ℜ ≥ 0.92·min(Q1, Q2)` (the smallest ratio over a 51×51 grid of (Q1, Q2) and 501
+    ///   angles is 0.9467, the test samples 200,000 random points), at the cost of the two
+    ///   ratio fits.
     #[inline]
     pub fn clearly_elastic(&self, sigma: &Sym3, kappa: f64) -> bool {
         const R_MIN2: f64 = 0.45 * 0.45;
@@ -357,7 +469,16 @@ impl Surfaces {
             return false;
         }
         let j2 = sigma.j2();
-        j2 <= R_MIN2 * ff * ff * fc
+        let size = ff * ff * fc;
+        if j2 <= R_MIN2 * size {
+            return true;
+        }
+        let r_min = if i1 < 0.0 {
+            R_MIN_TENSION
+        } else {
+            RATIO_BOUND * self.q1(i1).0.min(self.q2(i1).0)
+        };
+        j2 <= r_min * r_min * size
     }
 
     /// The yield function value only.
@@ -366,14 +487,13 @@ impl Surfaces {
         let i1 = -sigma.trace();
         let s = sigma.dev();
         let j2 = 0.5 * s.ddot(&s);
-        let bh = if j2 > 0.0 {
-            lode(&s, (2.0 * j2).sqrt()).beta_hat
+        let (sb, cb) = if j2 > 0.0 {
+            let lo = lode(&s, (2.0 * j2).sqrt());
+            (lo.sin, lo.cos)
         } else {
-            0.0
+            (0.0, 1.0)
         };
-        let (q1, _) = self.q1(i1);
-        let (q2, _) = self.q2(i1);
-        let rr = rubin(bh, q1, q2).r;
+        let rr = self.shape(i1).at_sin_cos(sb, cb).r;
         let (ff, _) = self.shear(i1);
         let cap = self.cap(i1, kappa);
         j2 - rr * rr * ff * ff.abs() * cap.fc
@@ -391,14 +511,19 @@ impl Surfaces {
             lode(&s, rho)
         } else {
             Lode {
-                beta_hat: 0.0,
+                sin: 0.0,
+                cos: 1.0,
                 e_beta: Sym3::ZERO,
             }
         };
-        let bh = lo.beta_hat;
         let (q1, dq1) = self.q1(i1);
         let (q2, dq2) = self.q2(i1);
-        let rv = rubin(bh, q1, q2);
+        let rv = if i1 < 0.0 {
+            self.tension_shape
+        } else {
+            RubinShape::new(q1, q2)
+        }
+        .at_sin_cos(lo.sin, lo.cos);
         let (ff, dff) = self.shear(i1);
         let cap = self.cap(i1, kappa);
         let ffs = ff * ff.abs();
@@ -424,7 +549,8 @@ impl Surfaces {
             ff,
             rubin: rv.r,
             fc: cap.fc,
-            beta_hat: bh,
+            sin_beta: lo.sin,
+            cos_beta: lo.cos,
         }
     }
 }
@@ -475,6 +601,95 @@ mod tests {
             (r - 0.5 / (std::f64::consts::FRAC_PI_4).cos()).abs() < 1e-9,
             "{r}"
         );
+    }
+
+    #[test]
+    fn lode_matches_the_trigonometric_angle() {
+        // sin β̂, cos β̂ of `lode` against sin/cos of asin(u)/3 for random deviators away from
+        // the meridians (where asin is accurate), exactly on them (uniaxial tension and
+        // compression, where the trigonometric form is exact), and their squares summing to 1.
+        let mut s: u64 = 5;
+        let mut rnd = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut checked = 0;
+        for _ in 0..100_000 {
+            let d = Sym3::new(rnd(), rnd(), rnd(), rnd(), rnd(), rnd()).dev();
+            let rho = d.norm();
+            let lo = lode(&d, rho);
+            assert!((lo.sin * lo.sin + lo.cos * lo.cos - 1.0).abs() < 1e-15);
+            let (u, bh) = rubin_angle(d.j2(), d.det());
+            if u.abs() < 0.99 {
+                assert!(
+                    (lo.sin - bh.sin()).abs() < 1e-13,
+                    "{u}: {} {}",
+                    lo.sin,
+                    bh.sin()
+                );
+                assert!((lo.cos - bh.cos()).abs() < 1e-13);
+                assert!((lo.beta_hat() - bh).abs() < 1e-13);
+                checked += 1;
+            }
+        }
+        assert!(checked > 90_000);
+        let h = 0.5 * 3f64.sqrt();
+        for (sigma, sin) in [
+            (Sym3::new(-1.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0.5),
+            (Sym3::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0), -0.5),
+            (Sym3::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0), 0.0),
+        ] {
+            let d = sigma.dev();
+            let lo = lode(&d, d.norm());
+            assert!((lo.sin - sin).abs() < 1e-15, "{sigma:?}: {}", lo.sin);
+            assert!((lo.cos - if sin == 0.0 { 1.0 } else { h }).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn the_elastic_pre_test_bounds_hold() {
+        // The two bounds of `clearly_elastic` on ℜ: at the tensile ratios over 20,001 angles
+        // (denser near the tension meridian, where the minimum sits), and relative to
+        // min(Q1, Q2) at 200,000 random angles and ratios, each with room to spare.
+        let pi6 = std::f64::consts::FRAC_PI_6;
+        let shape = RubinShape::new(Q1_TENSION, Q2_TENSION);
+        let mut lowest = f64::INFINITY;
+        for k in 0..=20_000 {
+            let t = k as f64 / 20_000.0;
+            let bh = -pi6 + 2.0 * pi6 * t * t;
+            lowest = lowest.min(shape.at(bh).r);
+        }
+        assert!(lowest >= 0.5 * (1.0 - 1e-12), "{lowest}");
+        assert!(R_MIN_TENSION < lowest);
+        let mut s: u64 = 11;
+        let mut rnd = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = f64::INFINITY;
+        for _ in 0..200_000 {
+            let (q1, q2) = (0.5 + 0.5 * rnd(), 0.5 + 0.5 * rnd());
+            let bh = pi6 * (2.0 * rnd() - 1.0);
+            worst = worst.min(rubin(bh, q1, q2).r / q1.min(q2));
+        }
+        assert!(worst > RATIO_BOUND * 1.02, "{worst}");
+    }
+
+    #[test]
+    fn the_tension_shape_is_the_shape_of_the_tensile_ratios() {
+        // The constants are the values the fits' tensile branch stood for (1/√3 as computed),
+        // so the precomputed shape gives the bits of forming it at each evaluation.
+        assert_eq!(Q1_TENSION.to_bits(), (1.0 / 3f64.sqrt()).to_bits());
+        let s = paper_surfaces();
+        assert_eq!(s.tension_shape, RubinShape::new(s.q1(-1e6).0, s.q2(-1e6).0));
+        for bh in [-0.5, -0.2, 0.0, 0.3, 0.52] {
+            let (a, b) = (s.shape(-1.0).at(bh), rubin(bh, 1.0 / 3f64.sqrt(), 0.5));
+            assert_eq!(a, b);
+        }
     }
 
     #[test]
