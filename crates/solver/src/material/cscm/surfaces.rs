@@ -220,19 +220,25 @@ impl Lode {
 /// `sin(asin(t)/3)` for |t| ≤ 1/√2 (slightly beyond is fine), without the trigonometric
 /// functions: by the triple-angle identity `sin 3a = 3 sin a − 4 sin³a` it is the root of
 /// `g(x) = 4x³ − 3x + t` in [−sin(π/12), sin(π/12)], where `g' = 12x² − 3` stays below −2.2.
-/// Three Halley steps `x ← x − 2gg'/(2g'² − gg'')` from `t/3` (error at most 0.024, and
-/// Halley's method is cubically convergent) reach round-off: the largest error over 100,001
-/// points of [−0.7072, 0.7072] is 1.1·10⁻¹⁶ against `sin(asin(t)/3)` (and 2.7·10⁻¹³ after two
-/// steps), checked while writing this and by `lode_matches_the_trigonometric_angle`.
+/// A start `t·p(t²)`, p the least-squares quartic of `sin(asin(t)/3)/t` in t² on [0, 0.5003]
+/// (fitted while writing this; largest error 1.4·10⁻⁶), then one Halley step
+/// `x ← x − 2gg'/(2g'² − gg'')`, which is cubically convergent: the largest error over 20,001
+/// points of [−0.7073, 0.7073] is 1.1·10⁻¹⁶ against `sin(asin(t)/3)`
+/// (`sin_third_is_the_third_angle_sine`).
 #[inline]
 fn sin_third(t: f64) -> f64 {
-    let mut x = t / 3.0;
-    for _ in 0..3 {
-        let g = (4.0 * x * x - 3.0) * x + t;
-        let d = 12.0 * x * x - 3.0;
-        x -= 2.0 * g * d / (2.0 * d * d - 24.0 * g * x);
-    }
-    x
+    const P: [f64; 5] = [
+        0.333_334_846_270_312_35,
+        0.049_239_047_951_769_5,
+        0.024_080_823_241_244_6,
+        0.002_414_766_745_405_741,
+        0.027_953_125_641_205_518,
+    ];
+    let s = t * t;
+    let x = t * ((((P[4] * s + P[3]) * s + P[2]) * s + P[1]) * s + P[0]);
+    let g = (4.0 * x * x - 3.0) * x + t;
+    let d = 12.0 * x * x - 3.0;
+    x - 2.0 * g * d / (2.0 * d * d - 24.0 * g * x)
 }
 
 /// `sin β̂`, `cos β̂` and `e_β̂ = ∂ê/∂β̂` at `ê = s/ρ` (ρ = |s| > 0).
@@ -601,6 +607,16 @@ mod tests {
             (r - 0.5 / (std::f64::consts::FRAC_PI_4).cos()).abs() < 1e-9,
             "{r}"
         );
+    }
+
+    #[test]
+    fn sin_third_is_the_third_angle_sine() {
+        let mut worst = 0.0f64;
+        for k in 0..=20_000 {
+            let t = -0.7073 + 1.4146 * k as f64 / 20_000.0;
+            worst = worst.max((sin_third(t) - (t.asin() / 3.0).sin()).abs());
+        }
+        assert!(worst < 3e-16, "{worst}");
     }
 
     #[test]
