@@ -609,6 +609,13 @@ mod tests {
         );
     }
 
+    /// Seeded uniform numbers in [0, 1) for the sampling tests.
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        use rand::{RngExt as _, SeedableRng as _};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        move || rng.random::<f64>()
+    }
+
     #[test]
     fn sin_third_is_the_third_angle_sine() {
         let mut worst = 0.0f64;
@@ -624,13 +631,8 @@ mod tests {
         // sin β̂, cos β̂ of `lode` against sin/cos of asin(u)/3 for random deviators away from
         // the meridians (where asin is accurate), exactly on them (uniaxial tension and
         // compression, where the trigonometric form is exact), and their squares summing to 1.
-        let mut s: u64 = 5;
-        let mut rnd = move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut u = uniform(5);
+        let mut rnd = move || u() - 0.5;
         let mut checked = 0;
         for _ in 0..100_000 {
             let d = Sym3::new(rnd(), rnd(), rnd(), rnd(), rnd(), rnd()).dev();
@@ -679,13 +681,7 @@ mod tests {
         }
         assert!(lowest >= 0.5 * (1.0 - 1e-12), "{lowest}");
         assert!(R_MIN_TENSION < lowest);
-        let mut s: u64 = 11;
-        let mut rnd = move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(11);
         let mut worst = f64::INFINITY;
         for _ in 0..200_000 {
             let (q1, q2) = (0.5 + 0.5 * rnd(), 0.5 + 0.5 * rnd());
