@@ -24,8 +24,8 @@ use rayon::prelude::*;
 
 pub use crate::records::{KinRecord, StressRecord};
 
-/// The four interleaved partial sums of one pair sum (see the module header): `add(k, t)`
-/// adds the term of list position k to partial k mod 4, [`Partials::total`] is
+/// The four interleaved partial sums of one pair sum (see the module header): `at(k)` is the
+/// partial that the term of list position k is added to (k mod 4), [`Partials::total`] is
 /// `(p₀ + p₁) + (p₂ + p₃)`.
 #[derive(Clone, Copy, Debug)]
 struct Partials<T>([T; 4]);

@@ -273,8 +273,8 @@ pub(crate) fn gradient_chunks(
     }
     let a = acc.map(|v| to_array(v));
     for (l, g) in g.iter_mut().enumerate() {
-        for (c, v) in g.m.iter_mut().flatten().zip(&a) {
-            *c = v[l];
+        for (component, lanes) in g.m.iter_mut().flatten().zip(&a) {
+            *component = lanes[l];
         }
     }
     (c, list.len() - chunks.remainder().len())

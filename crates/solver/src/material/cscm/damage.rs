@@ -320,6 +320,38 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_brittle_bound_is_never_below_tau() {
+        // The skip in `Cscm::grow_damage` keeps the results only if the bound is at least
+        // the computed τ_b: random strains, axisymmetric ones (where the deviatoric bound is
+        // attained), near-repeated eigenvalues, and compressive ones whose τ_b is 0.
+        use rand::{RngExt as _, SeedableRng as _};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+        let sqrt_e = 1.7e5;
+        let mut r = || rng.random::<f64>() - 0.5;
+        let mut cases = Vec::new();
+        for _ in 0..100_000 {
+            cases.push(Sym3::new(r(), r(), r(), r(), r(), r()).scale(1e-3));
+        }
+        for _ in 0..10_000 {
+            let (a, m) = (r(), r());
+            cases.push(Sym3::new(m + 2.0 * a, m - a, m - a, 0.0, 0.0, 0.0).scale(1e-3));
+            let t = Sym3::new(m, m, m, 1e-12 * r(), 1e-12 * r(), 1e-12 * r());
+            cases.push(t.scale(1e-3));
+        }
+        let mut tight = 0;
+        for eps in cases {
+            let (tau, bound) = (tau_brittle(sqrt_e, &eps), tau_brittle_bound(sqrt_e, &eps));
+            assert!(bound >= tau, "{eps:?}: {bound} < {tau}");
+            if bound <= tau * (1.0 + 1e-6) && tau > 0.0 {
+                tight += 1;
+            }
+        }
+        // The bound is attained (to its margin) by the axisymmetric strains with a tensile
+        // largest eigenvalue, so it is no looser than it says.
+        assert!(tight > 3_000, "{tight}");
+    }
+
+    #[test]
     fn brittle_damage_curve_matches_t13() {
         // T13 (docs/cscm.md §7), D = 0.1, d_max = 1.
         let want = [

@@ -210,13 +210,6 @@ pub struct Lode {
     pub e_beta: Sym3,
 }
 
-impl Lode {
-    /// β̂ itself.
-    pub fn beta_hat(&self) -> f64 {
-        self.sin.atan2(self.cos)
-    }
-}
-
 /// `sin(asin(t)/3)` for |t| ≤ 1/√2 (slightly beyond is fine), without the trigonometric
 /// functions: by the triple-angle identity `sin 3a = 3 sin a − 4 sin³a` it is the root of
 /// `g(x) = 4x³ − 3x + t` in [−sin(π/12), sin(π/12)], where `g' = 12x² − 3` stays below −2.2.
@@ -405,10 +398,17 @@ impl Surfaces {
     /// The Rubin shape at pressure I1 (Q1, Q2 of [`Surfaces::q1`], [`Surfaces::q2`]).
     #[inline]
     pub fn shape(&self, i1: f64) -> RubinShape {
+        self.shape_with(i1, self.q1(i1).0, self.q2(i1).0)
+    }
+
+    /// [`Surfaces::shape`] with the ratios at I1 already evaluated: the precomputed shape
+    /// under tensile pressure, where they are constants.
+    #[inline]
+    fn shape_with(&self, i1: f64, q1: f64, q2: f64) -> RubinShape {
         if i1 < 0.0 {
             self.tension_shape
         } else {
-            RubinShape::new(self.q1(i1).0, self.q2(i1).0)
+            RubinShape::new(q1, q2)
         }
     }
 
@@ -524,12 +524,7 @@ impl Surfaces {
         };
         let (q1, dq1) = self.q1(i1);
         let (q2, dq2) = self.q2(i1);
-        let rv = if i1 < 0.0 {
-            self.tension_shape
-        } else {
-            RubinShape::new(q1, q2)
-        }
-        .at_sin_cos(lo.sin, lo.cos);
+        let rv = self.shape_with(i1, q1, q2).at_sin_cos(lo.sin, lo.cos);
         let (ff, dff) = self.shear(i1);
         let cap = self.cap(i1, kappa);
         let ffs = ff * ff.abs();
@@ -648,7 +643,7 @@ mod tests {
                     bh.sin()
                 );
                 assert!((lo.cos - bh.cos()).abs() < 1e-13);
-                assert!((lo.beta_hat() - bh).abs() < 1e-13);
+                assert!((lo.sin.atan2(lo.cos) - bh).abs() < 1e-13);
                 checked += 1;
             }
         }
