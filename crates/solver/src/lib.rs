@@ -32,6 +32,7 @@ pub mod settings;
 pub mod simulation;
 pub mod splitting;
 pub mod tensor;
+mod tensor_avx;
 pub mod wall;
 
 pub use geometry::Geometry;

@@ -496,8 +496,20 @@ impl Sym3 {
             a[0] * a[5] + a[3] * a[4] + a[5] * a[2],
         ])
     }
-    /// `Q A Qᵀ` for a rotation (or any) matrix Q.
+    /// `Q A Qᵀ` for a rotation (or any) matrix Q, symmetrised. Where the CPU has AVX the
+    /// products are taken a column at a time (`tensor_avx.rs`, the same bits).
+    #[inline]
     pub fn rotate(&self, q: &Mat3) -> Sym3 {
+        #[cfg(target_arch = "x86_64")]
+        if crate::tensor_avx::available() {
+            // SAFETY: AVX is present (checked just above).
+            #[allow(unsafe_code)]
+            return unsafe { crate::tensor_avx::rotate(self, q) };
+        }
+        self.rotate_scalar(q)
+    }
+    /// [`Sym3::rotate`] one product at a time (the definition; the form used without AVX).
+    pub fn rotate_scalar(&self, q: &Mat3) -> Sym3 {
         let a = self.to_mat();
         let r = q.mul_mat(&a).mul_mat(&q.transpose());
         r.sym()
@@ -778,6 +790,60 @@ mod tests {
         let (vals, v) = a.eigen();
         assert_eq!(vals, [5.0, 2.0, 2.0]);
         assert!((Sym3::from_eigen(vals, &v) - a).max_abs() < 1e-14);
+    }
+
+    /// The AVX rotation (`tensor_avx.rs`) gives the scalar form's bits, for rotations and for
+    /// general matrices, with tensors over many magnitudes and special values.
+    #[test]
+    fn rotation_forms_agree_bit_for_bit() {
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut cases = Vec::new();
+        for k in 0..20_000_i32 {
+            let mag = 10f64.powi(k % 13 - 3);
+            let s = Sym3([(); 6].map(|_| mag * next()));
+            let q = if k % 2 == 0 {
+                Spin {
+                    xy: next(),
+                    yz: next(),
+                    xz: next(),
+                }
+                .rotation()
+            } else {
+                Mat3 {
+                    m: [(); 3].map(|_| [(); 3].map(|_| next())),
+                }
+            };
+            cases.push((s, q));
+        }
+        let mut s = sample();
+        s.0[4] = f64::NAN;
+        cases.push((s, Mat3::IDENTITY));
+        s.0[4] = f64::INFINITY;
+        cases.push((s, Mat3::IDENTITY));
+        cases.push((Sym3([-0.0; 6]), Mat3::IDENTITY));
+        let bits = |t: Sym3| t.0.map(f64::to_bits);
+        let mut checked = 0;
+        for (s, q) in cases {
+            #[cfg(target_arch = "x86_64")]
+            if crate::tensor_avx::available() {
+                // SAFETY: AVX is present (checked just above).
+                #[allow(unsafe_code)]
+                let v = unsafe { crate::tensor_avx::rotate(&s, &q) };
+                assert_eq!(bits(v), bits(s.rotate_scalar(&q)), "{s:?} {q:?}");
+                checked += 1;
+            }
+            assert_eq!(bits(s.rotate(&q)), bits(s.rotate_scalar(&q)));
+        }
+        #[cfg(target_arch = "x86_64")]
+        if crate::tensor_avx::available() {
+            assert_eq!(checked, 20_003);
+        }
     }
 
     #[test]

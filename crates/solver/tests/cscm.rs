@@ -16,7 +16,7 @@ use sphmc_solver::material::cscm::{
 use sphmc_solver::material::dif::undamaged_peak;
 use sphmc_solver::material::driver::{self, DriverInput, DriverOutput, PathKind};
 use sphmc_solver::material::{Material, StateColumns, StrainIncrement};
-use sphmc_solver::tensor::{Spin, Sym3};
+use sphmc_solver::tensor::{Mat3, Spin, Sym3};
 
 fn paper_with(l: f64) -> Cscm {
     let mut i = CscmInput::paper();
@@ -189,6 +189,7 @@ fn t8_hydrostatic_tension_cut_off() {
                 sigma_rotated: Sym3::ZERO,
                 deps: Sym3::iso(2e-5),
                 spin: Spin::ZERO,
+                rotation: Mat3::IDENTITY,
                 dt: 1e-7,
                 rho: 2400.0,
             },
@@ -393,6 +394,7 @@ fn t15_erosion_through_the_model() {
                     sigma_rotated: Sym3::ZERO,
                     deps: Sym3::diag(1e-4, 0.0, 0.0),
                     spin: Spin::ZERO,
+                    rotation: Mat3::IDENTITY,
                     dt: 1e-7,
                     rho: 2400.0,
                 },
@@ -720,6 +722,7 @@ fn objectivity_rigid_rotation_of_a_damaged_point() {
                 sigma_rotated: Sym3::ZERO,
                 deps,
                 spin: Spin::ZERO,
+                rotation: Mat3::IDENTITY,
                 dt: 1e-7,
                 rho: 2400.0,
             },
@@ -747,6 +750,7 @@ fn objectivity_rigid_rotation_of_a_damaged_point() {
                 sigma_rotated: s,
                 deps: Sym3::ZERO,
                 spin: w,
+                rotation: w.rotation(),
                 dt: 1e-7,
                 rho: 2400.0,
             },
@@ -816,6 +820,7 @@ fn robustness_a_million_random_increments() {
                 sigma_rotated: sig[k],
                 deps: Sym3(d).scale(mag),
                 spin,
+                rotation: spin.rotation(),
                 dt: 1e-7,
                 rho: 2400.0,
             },
@@ -914,6 +919,7 @@ fn pre_damage_and_cap_retraction() {
             sigma_rotated: Sym3::ZERO,
             deps: Sym3::diag(-1e-4, 0.0, 0.0),
             spin: Spin::ZERO,
+            rotation: Mat3::IDENTITY,
             dt: 1e-7,
             rho: 2400.0,
         },
@@ -934,6 +940,7 @@ fn pre_damage_and_cap_retraction() {
                     sigma_rotated: Sym3::ZERO,
                     deps: d,
                     spin: Spin::ZERO,
+                    rotation: Mat3::IDENTITY,
                     dt: 1e-7,
                     rho: 2400.0,
                 },
@@ -972,16 +979,18 @@ fn state_columns_and_trait_basics() {
     assert!(!m.eroded(&st));
     // Non-finite input neither panics nor poisons the state.
     let before = st;
+    let spin = Spin {
+        xy: f64::INFINITY,
+        yz: 0.0,
+        xz: 0.0,
+    };
     let s = m.update(
         &mut st,
         &StrainIncrement {
             sigma_rotated: Sym3::ZERO,
             deps: Sym3::iso(f64::NAN),
-            spin: Spin {
-                xy: f64::INFINITY,
-                yz: 0.0,
-                xz: 0.0,
-            },
+            spin,
+            rotation: spin.rotation(),
             dt: f64::NAN,
             rho: 2400.0,
         },
@@ -1021,6 +1030,7 @@ fn splitting_path(m: &Cscm, dex: f64, steps: usize) -> (Vec<f64>, CscmState) {
                     sigma_rotated: Sym3::ZERO,
                     deps: Sym3::diag(dex, dey, dez),
                     spin: Spin::ZERO,
+                    rotation: Mat3::IDENTITY,
                     dt: 1e-7,
                     rho: 2400.0,
                 },
@@ -1124,6 +1134,7 @@ fn principal_damage_mode_closes_the_crack_in_compression() {
                 sigma_rotated: Sym3::ZERO,
                 deps: Sym3::diag(-1e-6, -1e-6, -1e-6),
                 spin: Spin::ZERO,
+                rotation: Mat3::IDENTITY,
                 dt: 1e-7,
                 rho: 2400.0,
             },

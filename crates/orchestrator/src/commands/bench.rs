@@ -226,14 +226,16 @@ fn time_steps<M: Material>(
 /// increments that keep the point yielding.
 pub fn material_update_cost<M: Material>(m: &M) -> (f64, f64) {
     let n = 200_000;
+    let spin = Spin {
+        xy: 1e-6,
+        yz: 0.0,
+        xz: -2e-6,
+    };
     let inc = |deps: Sym3| StrainIncrement {
         sigma_rotated: Sym3::ZERO,
         deps,
-        spin: Spin {
-            xy: 1e-6,
-            yz: 0.0,
-            xz: -2e-6,
-        },
+        spin,
+        rotation: spin.rotation(),
         dt: 2e-7,
         rho: m.density(),
     };

@@ -43,7 +43,7 @@
 //! `W_rec = ½ σ : C_d⁻¹ : σ` with the damaged stiffness C_d.
 
 use super::{Material, StrainIncrement};
-use crate::tensor::{Spin, Sym3};
+use crate::tensor::{Mat3, Spin, Sym3};
 
 /// The stress paths.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -504,6 +504,7 @@ fn solve_step<M: Material>(
             sigma_rotated: *sigma,
             deps,
             spin: Spin::ZERO,
+            rotation: Mat3::IDENTITY,
             dt,
             rho,
         };
@@ -636,6 +637,7 @@ fn virgin_stiffness<M: Material>(m: &M, rho: f64) -> [[f64; 6]; 6] {
                 sigma_rotated: Sym3::ZERO,
                 deps: Sym3(d),
                 spin: Spin::ZERO,
+                rotation: Mat3::IDENTITY,
                 dt: 1e-9,
                 rho,
             },

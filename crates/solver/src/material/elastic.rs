@@ -92,7 +92,7 @@ impl Material for Elastic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tensor::Spin;
+    use crate::tensor::{Mat3, Spin};
 
     #[test]
     fn moduli_conversions_roundtrip() {
@@ -115,6 +115,7 @@ mod tests {
             sigma_rotated: Sym3::ZERO,
             deps: Sym3::diag(-1e-4, 0.0, 0.0),
             spin: Spin::ZERO,
+            rotation: Mat3::IDENTITY,
             dt: 1e-7,
             rho: 2400.0,
         };

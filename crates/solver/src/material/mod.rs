@@ -16,7 +16,7 @@ pub mod elastic;
 
 pub use elastic::Elastic;
 
-use crate::tensor::{Spin, Sym3};
+use crate::tensor::{Mat3, Spin, Sym3};
 
 /// What a material receives for one particle and one step.
 #[derive(Clone, Copy, Debug)]
@@ -27,8 +27,12 @@ pub struct StrainIncrement {
     /// Strain increment `D dt` (tensor shear components).
     pub deps: Sym3,
     /// Spin increment `W dt`; materials with tensorial history besides the stress (back
-    /// stress, total strain, undamaged stress) rotate it with [`Sym3::rotate_by_spin`].
+    /// stress, total strain, undamaged stress) rotate it by [`StrainIncrement::rotation`].
     pub spin: Spin,
+    /// `spin.rotation()`, the Hughes–Winget rotation of the step ([`Spin::rotation`]), formed
+    /// once by the caller for the solver's stress and the material's history alike
+    /// ([`Mat3::IDENTITY`] for a zero spin). `sym(Q A Qᵀ)` is [`Sym3::rotate`].
+    pub rotation: Mat3,
     /// Time step, s (for rate-dependent models).
     pub dt: f64,
     /// Density at the end of the step, kg/m³.

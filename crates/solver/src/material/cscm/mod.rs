@@ -495,10 +495,10 @@ impl Cscm {
             && w.xz.is_finite()
             && w.xy.abs().max(w.yz.abs()).max(w.xz.abs()) <= MAX_SPIN;
         if spin_ok && w != Spin::ZERO {
-            // `rotate_by_spin` with its rotation formed once for both tensors.
-            let q = w.rotation();
-            st.sigma = st.sigma.rotate(&q);
-            st.eps = st.eps.rotate(&q);
+            // `rotate_by_spin` with the rotation the caller formed (`spin.rotation()`).
+            let q = &inc.rotation;
+            st.sigma = st.sigma.rotate(q);
+            st.eps = st.eps.rotate(q);
         }
         let start_sigma = st.sigma;
         let start_eps = st.eps;

@@ -3,7 +3,7 @@
 //! §3).
 
 use super::params::CscmParams;
-use super::surfaces::{Surfaces, bisect, rubin_angle};
+use super::surfaces::{PreTest, Surfaces, bisect, rubin_angle};
 use crate::material::elastic::hooke_increment;
 use crate::tensor::Sym3;
 
@@ -289,7 +289,7 @@ impl Plasticity {
         if !(y.ff <= 0.0 && y.i1 <= self.surf.i1_cut) {
             return false;
         }
-        let (_, dff) = self.surf.shear(y.i1);
+        let dff = y.dff;
         18.0 * self.k * (y.rubin * y.rubin * dff * dff) <= 4.0 * self.g
     }
 
@@ -345,7 +345,8 @@ impl Plasticity {
         self.return_map_from(pt, trial, first)
     }
 
-    /// [`Plasticity::return_map`] with the evaluation at the trial already done.
+    /// [`Plasticity::return_map`] with the evaluation at the trial already done (`first` is
+    /// `surf.eval(trial, pt.kappa)`, bit for bit: the trial's invariants are taken from it).
     fn return_map_from(
         &self,
         pt: &mut PlasticPoint,
@@ -353,9 +354,8 @@ impl Plasticity {
         first: super::surfaces::YieldEval,
     ) -> ReturnKind {
         let (k, g) = (self.k, self.g);
-        let i1t = -trial.trace();
-        let st = trial.dev();
-        let j2t = 0.5 * st.ddot(&st);
+        // The trial's invariants as `first` computed them from `trial` (the same bits).
+        let (i1t, st, j2t) = (first.i1, first.s, first.j2);
         let sj2t = j2t.sqrt();
         let s = &self.surf;
         // A trial the iteration would carry to the apex from its first iterate goes there at
@@ -492,11 +492,14 @@ impl Plasticity {
             ..StepInfo::default()
         };
         let full = self.trial(&pt.sigma, deps);
-        if self.surf.clearly_elastic(&full, pt.kappa) {
-            pt.sigma = full;
-            return info;
-        }
-        let y_full = self.surf.eval(&full, pt.kappa);
+        let known = match self.surf.pre_test(&full, pt.kappa) {
+            PreTest::Elastic => {
+                pt.sigma = full;
+                return info;
+            }
+            PreTest::Evaluate(known) => known,
+        };
+        let y_full = self.surf.eval_after(&full, pt.kappa, known);
         if y_full.f <= 0.0 {
             pt.sigma = full;
             return info;
@@ -515,11 +518,13 @@ impl Plasticity {
             let y = if n == 1 {
                 y_full
             } else {
-                if self.surf.clearly_elastic(&tr, pt.kappa) {
-                    pt.sigma = tr;
-                    continue;
+                match self.surf.pre_test(&tr, pt.kappa) {
+                    PreTest::Elastic => {
+                        pt.sigma = tr;
+                        continue;
+                    }
+                    PreTest::Evaluate(known) => self.surf.eval_after(&tr, pt.kappa, known),
                 }
-                self.surf.eval(&tr, pt.kappa)
             };
             if y.f <= 0.0 {
                 pt.sigma = tr;

@@ -277,6 +277,28 @@ pub struct CapValue {
     pub d_kappa: f64,
 }
 
+/// The values of the yield function's parts that depend on the stress only through
+/// `I1 = −tr σ` (and on κ), as far as [`Surfaces::pre_test`] computed them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AtPressure {
+    pub i1: f64,
+    /// [`Surfaces::shear`] at I1.
+    pub shear: (f64, f64),
+    /// [`Surfaces::cap`] at I1 and κ.
+    pub cap: Option<CapValue>,
+    /// [`Surfaces::q1`] and [`Surfaces::q2`] at I1.
+    pub ratios: Option<((f64, f64), (f64, f64))>,
+}
+
+/// The outcome of the elastic pre-test ([`Surfaces::pre_test`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PreTest {
+    /// Certainly admissible (f ≤ 0).
+    Elastic,
+    /// Undecided: evaluate f, with what the test already knows.
+    Evaluate(AtPressure),
+}
+
 /// The yield function and everything the return mapping needs at one stress state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct YieldEval {
@@ -295,7 +317,9 @@ pub struct YieldEval {
     pub e_beta: Sym3,
     /// `ρ = |s| = √(2 J2)`.
     pub rho: f64,
+    /// `Ff(I1)` and its slope `Ff'(I1)` ([`Surfaces::shear`]).
     pub ff: f64,
+    pub dff: f64,
     pub rubin: f64,
     pub fc: f64,
     /// Sine and cosine of the Rubin angle β̂ ∈ [−π/6, π/6].
@@ -464,27 +488,52 @@ impl Surfaces {
     ///   ratio fits.
     #[inline]
     pub fn clearly_elastic(&self, sigma: &Sym3, kappa: f64) -> bool {
+        matches!(self.pre_test(sigma, kappa), PreTest::Elastic)
+    }
+
+    /// [`Surfaces::clearly_elastic`], handing what it computed at the pressure of `sigma` (the
+    /// shear surface, the cap, the ratio fits where it needed them) to the evaluation that
+    /// follows when the test does not settle it ([`Surfaces::eval_after`]): the same functions
+    /// of the same I1 and κ, so the evaluation's bits are [`Surfaces::eval`]'s, without a
+    /// second exponential.
+    #[inline]
+    pub fn pre_test(&self, sigma: &Sym3, kappa: f64) -> PreTest {
         const R_MIN2: f64 = 0.45 * 0.45;
         let i1 = -sigma.trace();
-        let (ff, _) = self.shear(i1);
+        let shear = self.shear(i1);
+        let mut known = AtPressure {
+            i1,
+            shear,
+            cap: None,
+            ratios: None,
+        };
+        let ff = shear.0;
         if ff <= 0.0 {
-            return false;
+            return PreTest::Evaluate(known);
         }
-        let fc = self.cap(i1, kappa).fc;
+        let cap = self.cap(i1, kappa);
+        known.cap = Some(cap);
+        let fc = cap.fc;
         if fc <= 0.0 {
-            return false;
+            return PreTest::Evaluate(known);
         }
         let j2 = sigma.j2();
         let size = ff * ff * fc;
         if j2 <= R_MIN2 * size {
-            return true;
+            return PreTest::Elastic;
         }
         let r_min = if i1 < 0.0 {
             R_MIN_TENSION
         } else {
-            RATIO_BOUND * self.q1(i1).0.min(self.q2(i1).0)
+            let ratios = (self.q1(i1), self.q2(i1));
+            known.ratios = Some(ratios);
+            RATIO_BOUND * ratios.0.0.min(ratios.1.0)
         };
-        j2 <= r_min * r_min * size
+        if j2 <= r_min * r_min * size {
+            PreTest::Elastic
+        } else {
+            PreTest::Evaluate(known)
+        }
     }
 
     /// The yield function value only.
@@ -508,8 +557,22 @@ impl Surfaces {
     /// Full evaluation with gradient. `f = J2 − ℜ²·Ff|Ff|·Fc`: the signed square `Ff|Ff|`
     /// (instead of `Ff²`) makes every state beyond the tensile cut-off (Ff < 0) inadmissible
     /// and keeps f C¹ there, so no separate cut-off test is needed.
+    #[inline]
     pub fn eval(&self, sigma: &Sym3, kappa: f64) -> YieldEval {
         let i1 = -sigma.trace();
+        let known = AtPressure {
+            i1,
+            shear: self.shear(i1),
+            cap: None,
+            ratios: None,
+        };
+        self.eval_after(sigma, kappa, known)
+    }
+
+    /// [`Surfaces::eval`] with the pressure-dependent values `known` already computed for
+    /// this `sigma` and `kappa` (by [`Surfaces::pre_test`]); those it lacks are computed here.
+    pub fn eval_after(&self, sigma: &Sym3, kappa: f64, known: AtPressure) -> YieldEval {
+        let i1 = known.i1;
         let s = sigma.dev();
         let j2 = 0.5 * s.ddot(&s);
         let rho = (2.0 * j2).sqrt();
@@ -522,11 +585,16 @@ impl Surfaces {
                 e_beta: Sym3::ZERO,
             }
         };
-        let (q1, dq1) = self.q1(i1);
-        let (q2, dq2) = self.q2(i1);
+        let ((q1, dq1), (q2, dq2)) = match known.ratios {
+            Some(r) => r,
+            None => (self.q1(i1), self.q2(i1)),
+        };
         let rv = self.shape_with(i1, q1, q2).at_sin_cos(lo.sin, lo.cos);
-        let (ff, dff) = self.shear(i1);
-        let cap = self.cap(i1, kappa);
+        let (ff, dff) = known.shear;
+        let cap = match known.cap {
+            Some(c) => c,
+            None => self.cap(i1, kappa),
+        };
         let ffs = ff * ff.abs();
         let dffs = 2.0 * ff.abs() * dff;
         let r2 = rv.r * rv.r;
@@ -548,6 +616,7 @@ impl Surfaces {
             e_beta,
             rho,
             ff,
+            dff,
             rubin: rv.r,
             fc: cap.fc,
             sin_beta: lo.sin,
