@@ -504,7 +504,7 @@ impl Sym3 {
         if crate::tensor_avx::available() {
             // SAFETY: AVX is present (checked just above).
             #[allow(unsafe_code)]
-            return unsafe { crate::tensor_avx::rotate(self, q) };
+            return Sym3(unsafe { crate::tensor_avx::rotate(&self.0, &q.m) });
         }
         self.rotate_scalar(q)
     }
@@ -834,7 +834,7 @@ mod tests {
             if crate::tensor_avx::available() {
                 // SAFETY: AVX is present (checked just above).
                 #[allow(unsafe_code)]
-                let v = unsafe { crate::tensor_avx::rotate(&s, &q) };
+                let v = Sym3(unsafe { crate::tensor_avx::rotate(&s.0, &q.m) });
                 assert_eq!(bits(v), bits(s.rotate_scalar(&q)), "{s:?} {q:?}");
                 checked += 1;
             }

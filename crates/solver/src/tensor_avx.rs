@@ -1,4 +1,4 @@
-//! The objective rotation of a symmetric tensor, `sym(Q A Qᵀ)` ([`Sym3::rotate`]), in 256-bit
+//! The objective rotation of a symmetric tensor, `sym(Q A Qᵀ)` (`Sym3::rotate`), in 256-bit
 //! AVX registers, bit for bit the scalar form.
 //!
 //! Why: every particle's stress is rotated once per step by the integrator, and a CSCM point
@@ -21,7 +21,6 @@
 // exactly four f64s.
 #![allow(unsafe_code)]
 
-use crate::tensor::{Mat3, Sym3};
 use std::arch::x86_64::{
     __m256d, _mm256_add_pd as add, _mm256_mul_pd as mul, _mm256_set_pd, _mm256_set1_pd as splat,
     _mm256_storeu_pd,
@@ -33,14 +32,17 @@ pub(crate) fn available() -> bool {
     std::arch::is_x86_feature_detected!("avx")
 }
 
-/// `sym(Q A Qᵀ)` with A = `s` (see the module header for why it equals the scalar form).
+/// `sym(Q A Qᵀ)` with A the symmetric tensor `s` (Voigt order `[xx, yy, zz, xy, yz, xz]`, as
+/// `Sym3`) and Q the row-major matrix `q` (as `Mat3::m`); the plain arrays keep this module
+/// free of `tensor.rs`, which calls it. See the module header for why it equals the scalar
+/// form.
 ///
 /// # Safety
 /// The CPU must have AVX ([`available`]).
 #[target_feature(enable = "avx")]
-pub(crate) fn rotate(s: &Sym3, q: &Mat3) -> Sym3 {
-    let a = s.to_mat().m;
-    let q = &q.m;
+pub(crate) fn rotate(s: &[f64; 6], q: &[[f64; 3]; 3]) -> [f64; 6] {
+    // `Sym3::to_mat`.
+    let a = [[s[0], s[3], s[5]], [s[3], s[1], s[4]], [s[5], s[4], s[2]]];
     // Column j of Q, lane a = Q[a][j].
     let col = |j: usize| _mm256_set_pd(0.0, q[2][j], q[1][j], q[0][j]);
     let qc = [col(0), col(1), col(2)];
@@ -59,14 +61,14 @@ pub(crate) fn rotate(s: &Sym3, q: &Mat3) -> Sym3 {
         ))
     });
     // `Mat3::sym` of R (R[a][b] = r[b][a]).
-    Sym3([
+    [
         r[0][0],
         r[1][1],
         r[2][2],
         0.5 * (r[1][0] + r[0][1]),
         0.5 * (r[2][1] + r[1][2]),
         0.5 * (r[2][0] + r[0][2]),
-    ])
+    ]
 }
 
 #[target_feature(enable = "avx")]
