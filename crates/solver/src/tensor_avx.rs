@@ -60,7 +60,9 @@ pub(crate) fn rotate(s: &[f64; 6], q: &[[f64; 3]; 3]) -> [f64; 6] {
             mul(t[2], splat(q[b][2])),
         ))
     });
-    // `Mat3::sym` of R (R[a][b] = r[b][a]).
+    // `Mat3::sym` of R (R[a][b] = r[b][a]), done here: returning R to `Mat3::sym` (no
+    // repeated lines) made the paper specimen 1.033 × slower (median of five alternating
+    // pairs, 1.009–1.041).
     [
         r[0][0],
         r[1][1],
