@@ -496,6 +496,10 @@ impl Cscm {
             && w.xy.abs().max(w.yz.abs()).max(w.xz.abs()) <= MAX_SPIN;
         if spin_ok && w != Spin::ZERO {
             // `rotate_by_spin` with the rotation the caller formed (`spin.rotation()`).
+            debug_assert!(
+                inc.rotation == w.rotation(),
+                "StrainIncrement::rotation must be spin.rotation()"
+            );
             let q = &inc.rotation;
             st.sigma = st.sigma.rotate(q);
             st.eps = st.eps.rotate(q);
