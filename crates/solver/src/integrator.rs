@@ -20,7 +20,7 @@ use crate::guard::{Instability, SimError, check_particles};
 use crate::loops::{self, ForceParams, KinRecord, StressRecord};
 use crate::material::{Material, StateColumns, StrainIncrement};
 use crate::simulation::{MaterialOut, Simulation};
-use crate::tensor::{Spin, Sym3, Vec3};
+use crate::tensor::{Sym3, Vec3};
 use crate::wall::{self, WallAction};
 use rayon::prelude::*;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -366,13 +366,9 @@ impl<M: Material> Simulation<M> {
                 let li = &l[i];
                 let spin = li.skew().scale(dt);
                 let d = li.sym();
-                // `rotate_by_spin`, with the rotation kept for the material's own history.
+                // The rotation is kept for the material's own history.
                 let rotation = spin.rotation();
-                let old = if spin == Spin::ZERO {
-                    p.sigma[i]
-                } else {
-                    p.sigma[i].rotate(&rotation)
-                };
+                let old = p.sigma[i].rotate_by_spin_with(spin, &rotation);
                 let inc = StrainIncrement {
                     sigma_rotated: old,
                     deps: d.scale(dt),

@@ -522,6 +522,17 @@ impl Sym3 {
         }
         self.rotate(&spin_increment.rotation())
     }
+    /// [`Sym3::rotate_by_spin`] with the spin's rotation `q = spin_increment.rotation()`
+    /// already formed (by a caller that needs it again): a zero spin leaves the tensor as it
+    /// is, bit for bit (rotating by the identity would turn −0 into +0).
+    #[inline]
+    pub fn rotate_by_spin_with(&self, spin_increment: Spin, q: &Mat3) -> Sym3 {
+        if spin_increment == Spin::ZERO {
+            *self
+        } else {
+            self.rotate(q)
+        }
+    }
     #[inline]
     pub fn is_finite(&self) -> bool {
         self.0.iter().all(|c| c.is_finite())
@@ -792,10 +803,20 @@ mod tests {
         assert!((Sym3::from_eigen(vals, &v) - a).max_abs() < 1e-14);
     }
 
-    /// The AVX rotation (`tensor_avx.rs`) gives the scalar form's bits, for rotations and for
-    /// general matrices, with tensors over many magnitudes and special values.
+    /// The AVX rotation (`tensor_avx.rs`, which `rotate` takes where the CPU has AVX) gives
+    /// the scalar form's bits, for rotations and for general matrices, with tensors over many
+    /// magnitudes and special values. Without AVX both are the scalar form and there is
+    /// nothing to compare.
     #[test]
     fn rotation_forms_agree_bit_for_bit() {
+        #[cfg(target_arch = "x86_64")]
+        let avx = crate::tensor_avx::available();
+        #[cfg(not(target_arch = "x86_64"))]
+        let avx = false;
+        if !avx {
+            eprintln!("no AVX on this CPU: only the scalar rotation exists here");
+            return;
+        }
         let mut x = 0x9e37_79b9_7f4a_7c15_u64;
         let mut next = move || {
             x ^= x << 13;
@@ -828,21 +849,8 @@ mod tests {
         cases.push((s, Mat3::IDENTITY));
         cases.push((Sym3([-0.0; 6]), Mat3::IDENTITY));
         let bits = |t: Sym3| t.0.map(f64::to_bits);
-        let mut checked = 0;
         for (s, q) in cases {
-            #[cfg(target_arch = "x86_64")]
-            if crate::tensor_avx::available() {
-                // SAFETY: AVX is present (checked just above).
-                #[allow(unsafe_code)]
-                let v = Sym3(unsafe { crate::tensor_avx::rotate(&s.0, &q.m) });
-                assert_eq!(bits(v), bits(s.rotate_scalar(&q)), "{s:?} {q:?}");
-                checked += 1;
-            }
-            assert_eq!(bits(s.rotate(&q)), bits(s.rotate_scalar(&q)));
-        }
-        #[cfg(target_arch = "x86_64")]
-        if crate::tensor_avx::available() {
-            assert_eq!(checked, 20_003);
+            assert_eq!(bits(s.rotate(&q)), bits(s.rotate_scalar(&q)), "{s:?} {q:?}");
         }
     }
 

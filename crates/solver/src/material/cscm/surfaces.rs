@@ -35,10 +35,10 @@ fn exp_c1(x: f64) -> (f64, f64) {
 const Q_MIN: f64 = 0.5;
 const Q_MAX: f64 = 1.0;
 /// A lower bound of ℜ under tensile pressure (Q1 = 1/√3, Q2 = ½; see
-/// [`Surfaces::clearly_elastic`]).
+/// [`Surfaces::pre_test`]).
 const R_MIN_TENSION: f64 = 0.5 * (1.0 - 1e-6);
 /// `ℜ ≥ RATIO_BOUND·min(Q1, Q2)` for all angles and Q1, Q2 ∈ [0.5, 1] (see
-/// [`Surfaces::clearly_elastic`]).
+/// [`Surfaces::pre_test`]).
 const RATIO_BOUND: f64 = 0.92;
 /// Q1 and Q2 under tensile pressure (I1 < 0), where the fits are not used (§2.3).
 const Q1_TENSION: f64 = 0.577_350_269_189_625_8; // 1/√3
@@ -476,8 +476,8 @@ impl Surfaces {
     }
 
     /// Conservative elastic test without the Rubin function: `J2 ≤ ℜ_min² Ff² Fc` implies
-    /// f ≤ 0. `false` means "evaluate f". Two bounds on ℜ, the second tried only when the
-    /// first does not settle it:
+    /// f ≤ 0; [`PreTest::Evaluate`] means "evaluate f". Two bounds on ℜ, the second tried only
+    /// when the first does not settle it:
     /// - `ℜ ≥ 0.45` everywhere (ℜ ≥ 0.473 over Q1, Q2 ∈ [0.5, 1] and all angles, found on a
     ///   101×101×121 grid while writing this module);
     /// - under tensile pressure, where Q1 = 1/√3 and Q2 = ½ are constants, `ℜ ≥ ½(1 − 10⁻⁶)`
@@ -486,16 +486,12 @@ impl Surfaces {
     ///   `ℜ ≥ 0.92·min(Q1, Q2)` (the smallest ratio over a 51×51 grid of (Q1, Q2) and 501
     ///   angles is 0.9467, the test samples 200,000 random points), at the cost of the two
     ///   ratio fits.
-    #[inline]
-    pub fn clearly_elastic(&self, sigma: &Sym3, kappa: f64) -> bool {
-        matches!(self.pre_test(sigma, kappa), PreTest::Elastic)
-    }
-
-    /// [`Surfaces::clearly_elastic`], handing what it computed at the pressure of `sigma` (the
-    /// shear surface, the cap, the ratio fits where it needed them) to the evaluation that
-    /// follows when the test does not settle it ([`Surfaces::eval_after`]): the same functions
-    /// of the same I1 and κ, so the evaluation's bits are [`Surfaces::eval`]'s, without a
-    /// second exponential.
+    ///
+    /// What the test computed at the pressure of `sigma` (the shear surface, the cap, the
+    /// ratio fits where it needed them) goes to the evaluation that follows when it does not
+    /// settle the step ([`Surfaces::eval_after`]): the same functions of the same I1 and κ, so
+    /// the evaluation's bits are [`Surfaces::eval`]'s, without a second exponential (test
+    /// `the_pre_test_hands_on_what_eval_computes`).
     #[inline]
     pub fn pre_test(&self, sigma: &Sym3, kappa: f64) -> PreTest {
         const R_MIN2: f64 = 0.45 * 0.45;
@@ -732,7 +728,7 @@ mod tests {
 
     #[test]
     fn the_elastic_pre_test_bounds_hold() {
-        // The two bounds of `clearly_elastic` on ℜ: at the tensile ratios over 20,001 angles
+        // The two bounds of `pre_test` on ℜ: at the tensile ratios over 20,001 angles
         // (denser near the tension meridian, where the minimum sits), and relative to
         // min(Q1, Q2) at 200,000 random angles and ratios, each with room to spare.
         let pi6 = std::f64::consts::FRAC_PI_6;
@@ -753,6 +749,41 @@ mod tests {
             worst = worst.min(rubin(bh, q1, q2).r / q1.min(q2));
         }
         assert!(worst > RATIO_BOUND * 1.02, "{worst}");
+    }
+
+    /// Where the pre-test does not settle a state, the evaluation from its values is the full
+    /// evaluation bit for bit (both printed, so that −0 and +0 differ); where it does, f ≤ 0.
+    /// Random states under tension, moderate and high compression (the ratio fits, the cap)
+    /// and κ from κ0 to 3κ0, scaled so that both outcomes occur.
+    #[test]
+    fn the_pre_test_hands_on_what_eval_computes() {
+        let s = paper_surfaces();
+        let mut rnd = uniform(23);
+        let (mut elastic, mut evaluated) = (0, 0);
+        for k in 0..60_000 {
+            let p = [-3e6, 20e6, 120e6][k % 3] * (0.5 + rnd());
+            let dev = Sym3::new(rnd(), rnd(), rnd(), rnd(), rnd(), rnd()).dev();
+            let sigma = Sym3::iso(-p / 3.0) + dev.scale(60e6 * rnd() * rnd());
+            let kappa = s.kappa0 * (1.0 + 2.0 * rnd());
+            match s.pre_test(&sigma, kappa) {
+                PreTest::Elastic => {
+                    elastic += 1;
+                    assert!(s.eval(&sigma, kappa).f <= 0.0, "{sigma:?} {kappa}");
+                }
+                PreTest::Evaluate(known) => {
+                    evaluated += 1;
+                    assert_eq!(
+                        format!("{:?}", s.eval_after(&sigma, kappa, known)),
+                        format!("{:?}", s.eval(&sigma, kappa)),
+                        "{sigma:?} {kappa}"
+                    );
+                }
+            }
+        }
+        assert!(
+            elastic > 10_000 && evaluated > 10_000,
+            "{elastic} {evaluated}"
+        );
     }
 
     #[test]
